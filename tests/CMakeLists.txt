@@ -1,0 +1,3 @@
+add_subdirectory(toolchain)
+add_subdirectory(layering)
+add_subdirectory(models)

@@ -1,0 +1,4 @@
+// Forbidden: models may not include runtime. Building this file must fail.
+#include "mixsup_fixture/runtime_probe.hpp"
+
+int models_includes_runtime() { return mixsup_fixture::runtime_room; }

@@ -1,0 +1,9 @@
+mixsup_test(geometry_test
+  SOURCES
+    geometry/box_test.cpp
+    geometry/iou_test.cpp
+    geometry/iou_monte_carlo_test.cpp
+    geometry/nms_test.cpp
+    geometry/points_in_box_test.cpp
+  DEPS mixsup::geometry
+  LABELS models)

@@ -1,0 +1,94 @@
+# The folder rules of DESIGN.md, enforced by the build: every mixsup library declares its room,
+# and a dependency that breaks the direction models <- io <- runtime, models <- io <- offline
+# stops configuration. Headers live under <library>/include, and a target sees only the include
+# folders of what it links, so a wrong #include fails to compile as well.
+
+set(MIXSUP_ROOMS models io runtime offline tests bench)
+set(_mixsup_room_may_use_models models)
+set(_mixsup_room_may_use_io models io)
+set(_mixsup_room_may_use_runtime models io runtime)
+set(_mixsup_room_may_use_offline models io offline)
+set(_mixsup_room_may_use_tests models io runtime offline tests bench)
+set(_mixsup_room_may_use_bench models io runtime offline tests bench)
+# Third-party targets a room may link. models is pure math on Eigen.
+set(_mixsup_room_external_models Eigen3::Eigen)
+
+function(_mixsup_check_deps target room)
+  if(NOT room IN_LIST MIXSUP_ROOMS)
+    message(FATAL_ERROR "${target}: unknown room '${room}' (rooms: ${MIXSUP_ROOMS})")
+  endif()
+  foreach(dep IN LISTS ARGN)
+    if(dep MATCHES "^-" OR dep MATCHES "^\\$<")
+      continue()
+    endif()
+    set(dep_room "")
+    if(TARGET ${dep})
+      get_target_property(_aliased ${dep} ALIASED_TARGET)
+      if(_aliased)
+        set(dep ${_aliased})
+      endif()
+      get_target_property(dep_room ${dep} MIXSUP_ROOM)
+    endif()
+    if(dep_room)
+      if(NOT dep_room IN_LIST _mixsup_room_may_use_${room})
+        message(FATAL_ERROR
+          "${target} (room ${room}) may not depend on ${dep} (room ${dep_room}): "
+          "${room} may use ${_mixsup_room_may_use_${room}} (DESIGN.md, Folders)")
+      endif()
+    elseif(DEFINED _mixsup_room_external_${room} AND NOT dep IN_LIST _mixsup_room_external_${room})
+      message(FATAL_ERROR
+        "${target} (room ${room}) may not link ${dep}: ${room} may use only "
+        "${_mixsup_room_external_${room}} outside mixsup")
+    endif()
+  endforeach()
+endfunction()
+
+# mixsup_library(<name> ROOM <room> [SOURCES ...] [DEPS ...] [PRIVATE_DEPS ...] [EXCLUDE_FROM_ALL])
+# Public headers: ${CMAKE_CURRENT_SOURCE_DIR}/include (when it exists). A library without
+# sources becomes an INTERFACE library.
+function(mixsup_library name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "EXCLUDE_FROM_ALL" "ROOM;INCLUDE_DIR"
+                        "SOURCES;DEPS;PRIVATE_DEPS")
+  if(NOT arg_ROOM)
+    message(FATAL_ERROR "mixsup_library(${name}): ROOM is required")
+  endif()
+  _mixsup_check_deps(${name} ${arg_ROOM} ${arg_DEPS} ${arg_PRIVATE_DEPS})
+  if(NOT arg_INCLUDE_DIR)
+    set(arg_INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  endif()
+  set(_exclude "")
+  if(arg_EXCLUDE_FROM_ALL)
+    set(_exclude EXCLUDE_FROM_ALL)
+  endif()
+  if(arg_SOURCES)
+    add_library(${name} STATIC ${_exclude} ${arg_SOURCES})
+    target_link_libraries(${name} PUBLIC ${arg_DEPS} PRIVATE ${arg_PRIVATE_DEPS} mixsup::flags)
+    if(EXISTS ${arg_INCLUDE_DIR})
+      target_include_directories(${name} PUBLIC ${arg_INCLUDE_DIR})
+    endif()
+  else()
+    add_library(${name} INTERFACE ${_exclude})
+    target_link_libraries(${name} INTERFACE ${arg_DEPS})
+    target_include_directories(${name} INTERFACE ${arg_INCLUDE_DIR})
+  endif()
+  set_target_properties(${name} PROPERTIES MIXSUP_ROOM ${arg_ROOM})
+endfunction()
+
+# mixsup_executable(<name> ROOM <room> SOURCES ... [DEPS ...])
+function(mixsup_executable name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "ROOM" "SOURCES;DEPS")
+  _mixsup_check_deps(${name} ${arg_ROOM} ${arg_DEPS})
+  add_executable(${name} ${arg_SOURCES})
+  target_link_libraries(${name} PRIVATE ${arg_DEPS} mixsup::flags)
+  set_target_properties(${name} PROPERTIES MIXSUP_ROOM ${arg_ROOM})
+endfunction()
+
+# mixsup_test(<name> SOURCES ... [DEPS ...] [LABELS ...]): a GoogleTest binary whose tests ctest
+# lists one by one (also under the cross-compiling emulator).
+function(mixsup_test name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "SOURCES;DEPS;LABELS")
+  mixsup_executable(${name} ROOM tests SOURCES ${arg_SOURCES} DEPS ${arg_DEPS} GTest::gtest_main)
+  gtest_discover_tests(${name}
+    DISCOVERY_TIMEOUT 120
+    PROPERTIES LABELS "${arg_LABELS}" TIMEOUT 600)
+endfunction()
