@@ -1,1 +1,7 @@
+# Google Benchmark programs. Each prints Google Benchmark's own output, then one table of
+# medians over repetitions; `bench/run` builds the release-native preset and runs them all.
+mixsup_library(mixsup_bench_table ROOM bench SOURCES table/table_reporter.cpp
+               INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/table/include DEPS benchmark::benchmark)
 
+mixsup_executable(geometry_bench ROOM bench SOURCES geometry_bench.cpp
+                  DEPS mixsup::geometry mixsup_bench_table)

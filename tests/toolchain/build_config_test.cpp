@@ -1,11 +1,10 @@
 // The build is what the preset says it is: the binary's architecture (so the aarch64 suite
 // really ran under qemu) and the sanitizers compiled in.
 
-#include <sys/utsname.h>
-
 #include <iostream>
 #include <string>
 #include <string_view>
+#include <sys/utsname.h>
 
 #include <gtest/gtest.h>
 

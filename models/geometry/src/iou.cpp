@@ -10,7 +10,8 @@ namespace mixsup::geometry {
 namespace {
 
 double height_overlap(const Box& a, const Box& b) noexcept {
-  const double top = std::min(static_cast<double>(a.z) + 0.5 * a.h, static_cast<double>(b.z) + 0.5 * b.h);
+  const double top =
+      std::min(static_cast<double>(a.z) + 0.5 * a.h, static_cast<double>(b.z) + 0.5 * b.h);
   const double bottom =
       std::max(static_cast<double>(a.z) - 0.5 * a.h, static_cast<double>(b.z) - 0.5 * b.h);
   return top > bottom ? top - bottom : 0.0;
@@ -74,7 +75,9 @@ double bev_intersection_area(const Box& a, const Box& b) noexcept {
   return intersection_area(bev_footprint(a), bev_footprint(b));
 }
 
-float iou_bev(const Box& a, const Box& b) noexcept { return iou(bev_footprint(a), bev_footprint(b)); }
+float iou_bev(const Box& a, const Box& b) noexcept {
+  return iou(bev_footprint(a), bev_footprint(b));
+}
 
 float iou_3d(const Box& a, const Box& b) noexcept {
   const double inter = bev_intersection_area(a, b) * height_overlap(a, b);
@@ -114,8 +117,7 @@ Status iou_3d_matrix(std::span<const Box> a, std::span<const Box> b,
 
 Status iou_bev_nearest_matrix(std::span<const Box> a, std::span<const Box> b,
                               std::span<float> out) noexcept {
-  return fill_matrix(a, b, out,
-                     [](const Box& p, const Box& q) { return iou_bev_nearest(p, q); });
+  return fill_matrix(a, b, out, [](const Box& p, const Box& q) { return iou_bev_nearest(p, q); });
 }
 
 }  // namespace mixsup::geometry

@@ -37,21 +37,25 @@ std::size_t rank(std::span<const float> scores, std::size_t pre_max,
   return k;
 }
 
-// The greedy loop shared by both NMS kinds. order[0, k) is ranked; a suppressed candidate's
-// slot is set to -1. overlaps(p, q) answers for ranks p < q.
-template <typename Overlaps>
-NmsResult greedy(std::span<std::int32_t> order, std::size_t k, std::size_t post_max,
-                 std::span<std::int32_t> keep, Overlaps overlaps) noexcept {
+// The greedy loop shared by both NMS kinds. A candidate survives when no box kept so far
+// overlaps it, which is the classic "each kept box suppresses the rest" in another order: this
+// one touches only the compact list of kept boxes and stops as soon as post_max are kept, so
+// it costs at most k * post_max overlap tests.
+template <typename Prepare, typename Overlaps, typename Store>
+NmsResult greedy(std::span<const std::int32_t> order, std::size_t k, std::size_t post_max,
+                 std::span<std::int32_t> keep, Prepare prepare, Overlaps overlaps,
+                 Store store) noexcept {
   NmsResult result;
   for (std::size_t p = 0; p < k && result.kept < post_max; ++p) {
-    if (order[p] < 0) {
-      continue;
+    const std::int32_t i = order[p];
+    const auto candidate = prepare(i);
+    bool suppressed = false;
+    for (std::size_t m = 0; m < result.kept && !suppressed; ++m) {
+      suppressed = overlaps(m, candidate);
     }
-    keep[result.kept++] = order[p];
-    for (std::size_t q = p + 1; q < k; ++q) {
-      if (order[q] >= 0 && overlaps(p, q)) {
-        order[q] = -1;
-      }
+    if (!suppressed) {
+      store(result.kept, candidate);
+      keep[result.kept++] = i;
     }
   }
   return result;
@@ -79,17 +83,22 @@ NmsResult nms_bev(std::span<const Box> boxes, std::span<const float> scores, flo
   if (const Status s = check_sizes(boxes, scores, limits, scratch.order, keep); s != Status::ok) {
     return {s, 0};
   }
-  const std::size_t k = std::min(boxes.size(), limits.pre_max);
-  if (scratch.footprints.size() < k) {
+  if (scratch.footprints.size() < std::min({boxes.size(), limits.pre_max, limits.post_max})) {
     return {Status::scratch_too_small, 0};
   }
-  rank(scores, limits.pre_max, scratch.order);
-  for (std::size_t p = 0; p < k; ++p) {
-    scratch.footprints[p] = bev_footprint(boxes[static_cast<std::size_t>(scratch.order[p])]);
-  }
-  const std::span<const BevFootprint> fp = scratch.footprints;
-  return greedy(scratch.order, k, limits.post_max, keep,
-                [&](std::size_t p, std::size_t q) { return iou(fp[p], fp[q]) > iou_threshold; });
+  const std::size_t k = rank(scores, limits.pre_max, scratch.order);
+  const std::span<BevFootprint> kept = scratch.footprints;
+  return greedy(
+      scratch.order, k, limits.post_max, keep,
+      [&](std::int32_t i) { return bev_footprint(boxes[static_cast<std::size_t>(i)]); },
+      [&](std::size_t m, const BevFootprint& c) {
+        // Inline rejection of distant pairs: most kept boxes are far from a candidate.
+        const double dx = c.cx - kept[m].cx;
+        const double dy = c.cy - kept[m].cy;
+        const double reach = c.radius + kept[m].radius;
+        return dx * dx + dy * dy < reach * reach && iou(kept[m], c) > iou_threshold;
+      },
+      [&](std::size_t m, const BevFootprint& c) { kept[m] = c; });
 }
 
 NmsResult nms_circle(std::span<const Box> boxes, std::span<const float> scores, float radius,
@@ -98,17 +107,18 @@ NmsResult nms_circle(std::span<const Box> boxes, std::span<const float> scores, 
     return {s, 0};
   }
   const std::size_t k = rank(scores, limits.pre_max, scratch.order);
-  const std::span<const std::int32_t> order = scratch.order;
-  // The slots of suppressed candidates turn -1, but greedy never asks about those, so rank p
-  // still names the same box when it asks.
   const double r2 = static_cast<double>(radius) * radius;
-  return greedy(scratch.order, k, limits.post_max, keep, [&](std::size_t p, std::size_t q) {
-    const Box& a = boxes[static_cast<std::size_t>(order[p])];
-    const Box& b = boxes[static_cast<std::size_t>(order[q])];
-    const double dx = static_cast<double>(a.x) - b.x;
-    const double dy = static_cast<double>(a.y) - b.y;
-    return dx * dx + dy * dy <= r2;
-  });
+  // keep[0, m) doubles as the list of kept boxes; at most post_max of them, so it stays hot.
+  return greedy(
+      scratch.order, k, limits.post_max, keep,
+      [&](std::int32_t i) -> const Box& { return boxes[static_cast<std::size_t>(i)]; },
+      [&](std::size_t m, const Box& c) {
+        const Box& a = boxes[static_cast<std::size_t>(keep[m])];
+        const double dx = static_cast<double>(a.x) - c.x;
+        const double dy = static_cast<double>(a.y) - c.y;
+        return dx * dx + dy * dy <= r2;
+      },
+      [](std::size_t, const Box&) {});
 }
 
 }  // namespace mixsup::geometry

@@ -87,8 +87,7 @@ Status assign_points_to_boxes(std::span<const Point> points, std::span<const Box
 }
 
 Status count_points_in_boxes(std::span<const Point> points, std::span<const Box> boxes,
-                             Region region, float margin,
-                             std::span<std::int32_t> counts) noexcept {
+                             Region region, float margin, std::span<std::int32_t> counts) noexcept {
   if (counts.size() < boxes.size()) {
     return Status::output_too_small;
   }

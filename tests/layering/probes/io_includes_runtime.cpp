@@ -1,4 +1,6 @@
 // Forbidden: io may not include runtime. Building this file must fail.
 #include "mixsup_fixture/runtime_probe.hpp"
 
-int io_includes_runtime() { return mixsup_fixture::runtime_room; }
+int io_includes_runtime() {
+  return mixsup_fixture::runtime_room;
+}

@@ -1,4 +1,6 @@
 // Forbidden: models may not include runtime. Building this file must fail.
 #include "mixsup_fixture/runtime_probe.hpp"
 
-int models_includes_runtime() { return mixsup_fixture::runtime_room; }
+int models_includes_runtime() {
+  return mixsup_fixture::runtime_room;
+}

@@ -1,10 +1,10 @@
+#include "mixsup/geometry/box.hpp"
+
 #include <cmath>
 #include <limits>
 #include <numbers>
 
 #include <gtest/gtest.h>
-
-#include "mixsup/geometry/box.hpp"
 
 namespace mixsup::geometry {
 namespace {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "mixsup/geometry/iou.hpp"
+
 #include "random_boxes.hpp"
 
 namespace mixsup::geometry {

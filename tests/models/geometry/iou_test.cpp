@@ -1,3 +1,5 @@
+#include "mixsup/geometry/iou.hpp"
+
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -5,7 +7,6 @@
 
 #include <gtest/gtest.h>
 
-#include "mixsup/geometry/iou.hpp"
 #include "random_boxes.hpp"
 
 namespace mixsup::geometry {
@@ -89,8 +90,8 @@ TEST(IouTest, SeparatedBoxesGiveZero) {
 }
 
 TEST(IouTest, ExactlyTouchingBoxesGiveZero) {
-  EXPECT_EQ(iou_bev(make(0, 0, 2, 2, 0), make(2, 0, 2, 2, 0)), 0.0F);         // edge
-  EXPECT_EQ(iou_bev(make(0, 0, 2, 2, 0), make(2, 2, 2, 2, 0)), 0.0F);         // corner
+  EXPECT_EQ(iou_bev(make(0, 0, 2, 2, 0), make(2, 0, 2, 2, 0)), 0.0F);  // edge
+  EXPECT_EQ(iou_bev(make(0, 0, 2, 2, 0), make(2, 2, 2, 2, 0)), 0.0F);  // corner
   // l along y; cos(float(pi / 2)) is not 0, so allow for a rounding sliver.
   EXPECT_NEAR(iou_bev(make(0, 0, 4, 2, kPi / 2), make(2, 0, 2, 2, 0)), 0.0F, 1e-6F);
   EXPECT_EQ(iou_3d(make(0, 0, 2, 2, 0, 0.0F), make(0, 0, 2, 2, 0, 1.0F)), 0.0F);  // faces in z
@@ -146,9 +147,10 @@ TEST(IouTest, DegenerateBoxesGiveZeroNotNan) {
   const Box good = make(0, 0, 2, 2, 0);
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const float inf = std::numeric_limits<float>::infinity();
-  const Box bad[] = {make(0, 0, 0, 2, 0), make(0, 0, 2, -1, 0), make(nan, 0, 2, 2, 0),
-                     make(0, 0, 2, 2, nan), make(0, 0, nan, 2, 0), make(inf, 0, 2, 2, 0),
-                     make(0, 0, inf, 2, 0), make(0, 0, 2, 2, 0, 0.0F, 0.0F),
+  const Box bad[] = {make(0, 0, 0, 2, 0),           make(0, 0, 2, -1, 0),
+                     make(nan, 0, 2, 2, 0),         make(0, 0, 2, 2, nan),
+                     make(0, 0, nan, 2, 0),         make(inf, 0, 2, 2, 0),
+                     make(0, 0, inf, 2, 0),         make(0, 0, 2, 2, 0, 0.0F, 0.0F),
                      make(0, 0, 2, 2, 0, nan, 1.0F)};
   for (const Box& b : bad) {
     for (const float v : {iou_bev(good, b), iou_bev(b, good), iou_3d(good, b), iou_3d(b, b),

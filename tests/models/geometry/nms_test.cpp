@@ -1,3 +1,5 @@
+#include "mixsup/geometry/nms.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -7,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "mixsup/geometry/iou.hpp"
-#include "mixsup/geometry/nms.hpp"
+
 #include "random_boxes.hpp"
 
 namespace mixsup::geometry {
@@ -124,21 +126,21 @@ TEST(NmsTest, ReportsWrongSizes) {
   Buffers buf(2);
   EXPECT_EQ(nms_bev(boxes, std::span(scores, 1), 0.5F, kAll, buf.scratch(), buf.keep).status,
             Status::size_mismatch);
-  EXPECT_EQ(nms_bev(boxes, scores, 0.5F, kAll, {std::span(buf.order).first(1), buf.footprints},
-                    buf.keep)
-                .status,
-            Status::scratch_too_small);
-  EXPECT_EQ(nms_bev(boxes, scores, 0.5F, kAll, {buf.order, std::span(buf.footprints).first(1)},
-                    buf.keep)
-                .status,
-            Status::scratch_too_small);
+  EXPECT_EQ(
+      nms_bev(boxes, scores, 0.5F, kAll, {std::span(buf.order).first(1), buf.footprints}, buf.keep)
+          .status,
+      Status::scratch_too_small);
+  EXPECT_EQ(
+      nms_bev(boxes, scores, 0.5F, kAll, {buf.order, std::span(buf.footprints).first(1)}, buf.keep)
+          .status,
+      Status::scratch_too_small);
   EXPECT_EQ(nms_bev(boxes, scores, 0.5F, {1, 1}, {buf.order, std::span(buf.footprints).first(1)},
                     std::span(buf.keep).first(1))
                 .status,
             Status::ok);
-  EXPECT_EQ(nms_circle(boxes, scores, 1.0F, kAll, buf.scratch(), std::span(buf.keep).first(1))
-                .status,
-            Status::output_too_small);
+  EXPECT_EQ(
+      nms_circle(boxes, scores, 1.0F, kAll, buf.scratch(), std::span(buf.keep).first(1)).status,
+      Status::output_too_small);
 }
 
 class NmsLargeTest : public ::testing::Test {

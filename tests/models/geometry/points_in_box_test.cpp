@@ -1,10 +1,11 @@
+#include "mixsup/geometry/points_in_box.hpp"
+
 #include <cmath>
 #include <numbers>
 #include <vector>
 
 #include <gtest/gtest.h>
 
-#include "mixsup/geometry/points_in_box.hpp"
 #include "random_boxes.hpp"
 
 namespace mixsup::geometry {
@@ -44,7 +45,8 @@ bool near_boundary(const Point& p, const Box& b, Region region, float margin) {
   const double v = std::fabs(c * dy - s * dx) - (0.5 * b.w + margin);
   const double z = std::fabs(static_cast<double>(p.z) - b.z) - (0.5 * b.h + margin);
   constexpr double eps = 1e-4;
-  return std::fabs(u) < eps || std::fabs(v) < eps || (region == Region::box3d && std::fabs(z) < eps);
+  return std::fabs(u) < eps || std::fabs(v) < eps ||
+         (region == Region::box3d && std::fabs(z) < eps);
 }
 
 TEST(PointsInBoxTest, SinglePointsHandWorked) {

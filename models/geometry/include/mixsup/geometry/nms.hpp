@@ -24,7 +24,8 @@ struct NmsResult {
 };
 
 // Scratch for n candidates: order holds n indices; footprints (rotated NMS only) holds
-// min(n, pre_max) entries.
+// min(n, pre_max, post_max) entries. The work is bounded by min(n, pre_max) * post_max
+// overlap tests.
 struct NmsScratch {
   std::span<std::int32_t> order;
   std::span<BevFootprint> footprints;
