@@ -7,3 +7,9 @@ mixsup_test(geometry_test
     geometry/points_in_box_test.cpp
   DEPS mixsup::geometry
   LABELS models)
+
+# A binary of its own: the allocator interposition must not change the other suites.
+mixsup_test(geometry_alloc_test
+  SOURCES geometry/geometry_alloc_test.cpp
+  DEPS mixsup::geometry mixsup::alloc_counter
+  LABELS models)
