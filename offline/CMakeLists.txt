@@ -1,1 +1,2 @@
-# Libraries of this room are added here as they arrive (see README.md).
+add_subdirectory(sim)
+add_subdirectory(labels)

@@ -13,3 +13,5 @@ mixsup_test(geometry_alloc_test
   SOURCES geometry/geometry_alloc_test.cpp
   DEPS mixsup::geometry mixsup::alloc_counter
   LABELS models)
+
+add_subdirectory(nn)
