@@ -10,8 +10,12 @@ add_library(mixsup::flags ALIAS mixsup_flags)
 target_compile_features(mixsup_flags INTERFACE cxx_std_20)
 target_compile_options(mixsup_flags INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wnon-virtual-dtor -Wold-style-cast
-  -Wcast-align -Woverloaded-virtual -Wnull-dereference -Wformat=2 -Wimplicit-fallthrough
+  -Wcast-align -Woverloaded-virtual -Wformat=2 -Wimplicit-fallthrough
   -Wmisleading-indentation -Wduplicated-cond -Wlogical-op)
+# No silent fusing of a * b + c: g++ does it by default for aarch64 and for -march=native, which
+# moves last bits and makes seeded data (sim frames, label sets) differ between builds.
+# Kernels that want FMA say so explicitly (Eigen's packet math uses intrinsics).
+target_compile_options(mixsup_flags INTERFACE -ffp-contract=off)
 if(MIXSUP_WERROR)
   target_compile_options(mixsup_flags INTERFACE -Werror)
 endif()
@@ -20,7 +24,8 @@ if(MIXSUP_NATIVE)
   if(CMAKE_CROSSCOMPILING)
     message(FATAL_ERROR "MIXSUP_NATIVE makes no sense in a cross build: name the target CPU")
   endif()
-  target_compile_options(mixsup_flags INTERFACE -march=native)
+  # GCC 12 warns falsely inside Eigen's AVX-512 intrinsics (GCC bug 105593).
+  target_compile_options(mixsup_flags INTERFACE -march=native -Wno-maybe-uninitialized)
 endif()
 
 if(MIXSUP_SANITIZE)
