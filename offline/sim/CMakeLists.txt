@@ -1,1 +1,11 @@
-# Filled in by the work on its issue.
+mixsup_library(mixsup_sim ROOM offline
+  SOURCES
+    src/clutter.cpp
+    src/ground.cpp
+    src/objects.cpp
+    src/presets.cpp
+    src/primitive.cpp
+    src/scene.cpp
+    src/sensor.cpp
+  DEPS mixsup::dataset mixsup::geometry Eigen3::Eigen)
+add_library(mixsup::sim ALIAS mixsup_sim)

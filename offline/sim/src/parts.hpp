@@ -1,0 +1,47 @@
+#pragma once
+// Builders of the things a scene is made of, each in its own frame: x forward (the heading),
+// y left, z up, z = 0 on the ground under it. make_scene() places them.
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "mixsup/sim/primitive.hpp"
+#include "mixsup/sim/rng.hpp"
+
+namespace mixsup::sim::detail {
+
+using Parts = std::vector<Primitive>;
+
+[[nodiscard]] Eigen::Isometry3d pose_at(const Eigen::Vector3d& t, double yaw = 0.0);
+// A pose at centre whose local z axis points along axis (any length but zero).
+[[nodiscard]] Eigen::Isometry3d axis_pose(const Eigen::Vector3d& centre,
+                                          const Eigen::Vector3d& axis);
+// An ellipsoid or a square-section box spanning the segment from a to b.
+[[nodiscard]] Primitive limb(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius,
+                             Material m, io::PointClass cls);
+[[nodiscard]] Primitive rod(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double thickness,
+                            Material m, io::PointClass cls);
+
+// Label classes; sizes follow KITTI's distributions (README).
+[[nodiscard]] Parts build_car(Rng& rng);
+[[nodiscard]] Parts build_pedestrian(Rng& rng);
+[[nodiscard]] Parts build_cyclist(Rng& rng);
+
+// Background that looks like the classes at LiDAR resolution.
+enum class Clutter { bin, bollard, mailbox, hydrant, bench, ticket_machine, van, truck };
+inline constexpr Clutter kPedestrianSized[] = {Clutter::bin, Clutter::bollard, Clutter::mailbox,
+                                               Clutter::hydrant, Clutter::ticket_machine};
+inline constexpr Clutter kStreetClutter[] = {Clutter::bin,     Clutter::bollard,
+                                             Clutter::mailbox, Clutter::hydrant,
+                                             Clutter::bench,   Clutter::ticket_machine};
+[[nodiscard]] Parts build_clutter(Clutter kind, Rng& rng);
+
+// Static background.
+[[nodiscard]] Parts build_tree(Rng& rng);
+[[nodiscard]] Parts build_bush(Rng& rng);
+[[nodiscard]] Parts build_street_light(Rng& rng, double arm_yaw);
+[[nodiscard]] Parts build_sign(Rng& rng, double face_yaw);
+
+}  // namespace mixsup::sim::detail
