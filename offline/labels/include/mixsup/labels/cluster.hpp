@@ -1,0 +1,48 @@
+#pragma once
+// Box and cluster labels (METHOD.md section 2).
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "mixsup/geometry/box.hpp"
+#include "mixsup/geometry/point.hpp"
+#include "mixsup/geometry/points_in_box.hpp"
+#include "mixsup/io/frame.hpp"
+
+namespace mixsup::labels {
+
+// Copy-paste keeps pasted objects this far (in BEV) beyond a cluster's outermost point.
+inline constexpr float kClusterRadiusMargin = 0.25F;
+
+struct BoxLabel {
+  std::uint32_t object = 0;  // index into the frame's io::Frame::objects
+  io::ObjectClass cls = io::ObjectClass::car;
+  geometry::Box box{};  // LiDAR frame, 7-DoF
+};
+
+struct ClusterLabel {
+  std::uint32_t object = 0;  // index into the frame's io::Frame::objects
+  io::ObjectClass cls = io::ObjectClass::car;
+  // Indices into the frame's points, ascending and distinct. 32 bits keep thousands of frames of
+  // clusters in memory; a frame holds far fewer than 2^32 points.
+  std::vector<std::uint32_t> point_ids;
+  geometry::Vec3 centre{};  // per axis, the midpoint of the min and max over the points
+  float radius = 0.0F;      // max BEV distance of a point from the centre + kClusterRadiusMargin
+
+  [[nodiscard]] std::size_t size() const noexcept { return point_ids.size(); }
+};
+
+// A cluster label over the given points of a frame: sorts and de-duplicates the ids and computes
+// the centre and radius. Throws LabelError for an empty cluster (it has no centre) or an id
+// outside the frame.
+[[nodiscard]] ClusterLabel make_cluster(std::span<const geometry::Point> points,
+                                        std::vector<std::uint32_t> point_ids, io::ObjectClass cls,
+                                        std::uint32_t object);
+
+// Ids of the points inside box (closed, geometry::points_in_box), ascending.
+[[nodiscard]] std::vector<std::uint32_t> point_ids_in_box(std::span<const geometry::Point> points,
+                                                          const geometry::Box& box,
+                                                          geometry::Region region);
+
+}  // namespace mixsup::labels

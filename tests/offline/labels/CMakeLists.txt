@@ -1,0 +1,10 @@
+mixsup_test(labels_test
+  SOURCES
+    budget_test.cpp
+    cluster_test.cpp
+    cost_test.cpp
+    label_set_file_test.cpp
+    noise_test.cpp
+    three_click_test.cpp
+  DEPS mixsup::labels
+  LABELS offline)
