@@ -1,1 +1,10 @@
-# Filled in by the work on its issue.
+# Tensor views and the one forward of every layer (DESIGN.md "One forward"): the trainer and
+# the runtime both call these kernels on memory they own.
+mixsup_library(mixsup_nn ROOM models
+  SOURCES
+    src/conv.cpp
+    src/gemm.cpp
+    src/layers.cpp
+    src/pillars.cpp
+  DEPS Eigen3::Eigen)
+add_library(mixsup::nn ALIAS mixsup_nn)
