@@ -5,3 +5,7 @@ mixsup_library(mixsup_bench_table ROOM bench SOURCES table/table_reporter.cpp
 
 mixsup_executable(geometry_bench ROOM bench SOURCES geometry_bench.cpp
                   DEPS mixsup::geometry mixsup_bench_table)
+mixsup_executable(conv_bench ROOM bench SOURCES conv_bench.cpp
+                  DEPS mixsup::nn Eigen3::Eigen mixsup_bench_table)
+mixsup_executable(sim_bench ROOM bench SOURCES sim_bench.cpp
+                  DEPS mixsup::sim mixsup_bench_table)

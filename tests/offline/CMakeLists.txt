@@ -1,1 +1,12 @@
-# Filled in by the work on its issue.
+# offline/sim: scene generation and the ray-cast sensor.
+mixsup_test(sim_test
+  SOURCES
+    sim/primitive_test.cpp
+    sim/scene_test.cpp
+    sim/sensor_test.cpp
+  DEPS mixsup::sim mixsup::geometry
+  LABELS offline)
+
+add_subdirectory(labels)
+add_subdirectory(render)
+add_subdirectory(cli)

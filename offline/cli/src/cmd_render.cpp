@@ -1,0 +1,121 @@
+// mixsup render: a bird's-eye-view PNG of one frame, with its ground truth or a label set's
+// boxes and clusters drawn over the points.
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "mixsup/kitti/dataset.hpp"
+#include "mixsup/labels/label_set_file.hpp"
+#include "mixsup/render/bev.hpp"
+
+#include "commands.hpp"
+
+namespace mixsup::cli {
+namespace {
+
+struct RenderArgs {
+  std::string data;
+  std::string frame;
+  std::string out;
+  std::string colour = "class";
+  std::string labels;
+  float range = 60.0F;
+  bool ahead_only = false;
+  float ppm = 10.0F;
+};
+
+render::Colouring parse_colouring(const std::string& s) {
+  if (s == "class") {
+    return render::Colouring::by_class;
+  }
+  if (s == "intensity") {
+    return render::Colouring::by_intensity;
+  }
+  if (s == "height") {
+    return render::Colouring::by_height;
+  }
+  throw std::invalid_argument("--colour must be class, intensity or height, not '" + s + "'");
+}
+
+void run_render(const RenderArgs& a) {
+  const io::Frame frame = kitti::read_frame(a.data, a.frame);
+  render::BevView view;
+  view.x_min = a.ahead_only ? 0.0F : -a.range;
+  view.x_max = a.range;
+  view.y_min = -a.range;
+  view.y_max = a.range;
+  view.pixels_per_metre = a.ppm;
+
+  std::vector<io::Object> boxes;
+  std::vector<render::ClusterOverlay> clusters;
+  labels::LabelSet set;
+  render::Overlays overlays;
+  if (a.labels.empty()) {
+    overlays.ground_truth = frame.objects;
+  } else {
+    set = labels::read_label_set(a.labels);
+    const labels::FrameLabels* fl = nullptr;
+    for (const auto& f : set.frames) {
+      fl = f.frame_id == frame.id ? &f : fl;
+    }
+    if (fl == nullptr) {
+      throw std::invalid_argument("label set " + a.labels + " has no frame " + frame.id);
+    }
+    for (const auto& b : fl->boxes) {
+      io::Object o;
+      o.type = io::object_type(b.cls);
+      o.box = b.box;
+      boxes.push_back(o);
+    }
+    for (const auto& c : fl->clusters) {
+      clusters.push_back({c.cls, c.point_ids});
+    }
+    overlays.ground_truth = boxes;
+    overlays.clusters = clusters;
+  }
+  const render::Colouring colouring = parse_colouring(a.colour);
+  if (colouring == render::Colouring::by_class && !frame.has_point_labels()) {
+    std::fprintf(stderr, "mixsup render: frame %s has no point labels; colouring by intensity\n",
+                 frame.id.c_str());
+  }
+  const render::Image img = render::render_bev(frame, view, colouring, overlays);
+  render::write_png(a.out, img);
+  std::printf("wrote %s (%d x %d px, %zu points, %zu boxes, %zu clusters)\n", a.out.c_str(),
+              img.width, img.height, frame.points.size(),
+              a.labels.empty() ? frame.objects.size() : boxes.size(), clusters.size());
+}
+
+}  // namespace
+
+void add_render(CLI::App& app) {
+  auto* cmd = app.add_subcommand("render",
+                                 "Bird's-eye-view PNG of one frame: points coloured "
+                                 "by class or intensity, boxes, clusters");
+  auto a = std::make_shared<RenderArgs>();
+  cmd->add_option("--data", a->data, "Data set folder (KITTI layout)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("--frame", a->frame, "Frame id, e.g. 000000")->required();
+  cmd->add_option("--out", a->out, "PNG file to write")->required();
+  cmd->add_option("--colour", a->colour, "Point colours: class, intensity or height")
+      ->capture_default_str();
+  cmd->add_option("--labels", a->labels,
+                  "Label set (JSON from `mixsup labels`): draw its boxes and clusters instead of "
+                  "the ground truth")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--range", a->range, "Half width of the view in metres")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0F, 200.0F));
+  cmd->add_flag("--ahead", a->ahead_only, "Show only x >= 0 (KITTI's labelled camera view)");
+  cmd->add_option("--ppm", a->ppm, "Pixels per metre")
+      ->capture_default_str()
+      ->check(CLI::Range(0.5F, 50.0F));
+  cmd->callback([a] { run_render(*a); });
+}
+
+}  // namespace mixsup::cli

@@ -1,0 +1,85 @@
+// mixsup sim: N frames of a named synthetic preset, written in the KITTI layout with point
+// labels, so every other command reads them like real data.
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "mixsup/kitti/dataset.hpp"
+#include "mixsup/kitti/image.hpp"
+#include "mixsup/sim/scene.hpp"
+#include "mixsup/sim/sensor.hpp"
+
+#include "commands.hpp"
+#include "progress.hpp"
+
+namespace mixsup::cli {
+namespace {
+
+struct SimArgs {
+  std::string out;
+  std::string preset = "default";
+  std::size_t frames = 10;
+  std::uint64_t seed = 0;
+  std::size_t first = 0;
+};
+
+std::string frame_id(std::size_t i) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%06zu", i);
+  return buf;
+}
+
+void run_sim(const SimArgs& a) {
+  const sim::ScenePreset preset = sim::preset(a.preset);  // throws naming the valid presets
+  const sim::SensorConfig sensor;
+  std::filesystem::create_directories(a.out);
+  Progress progress("sim " + a.preset, a.frames);
+  std::size_t points = 0;
+  std::size_t objects = 0;
+  for (std::size_t k = 0; k < a.frames; ++k) {
+    const std::size_t index = a.first + k;
+    // One seed per frame from the run's seed and the frame's index: frame i is the same
+    // whether it is written alone or as part of a larger run.
+    const std::uint64_t frame_seed = a.seed * 1000003ULL + index;
+    io::Frame frame = sim::simulate_frame(preset, sensor, frame_seed, frame_id(index));
+    kitti::fill_image_fields(frame);
+    kitti::write_frame(a.out, frame);
+    points += frame.points.size();
+    objects += frame.objects.size();
+    progress.update(k + 1);
+  }
+  progress.finish();
+  std::printf(
+      "wrote %zu frames of preset '%s' (seed %llu) to %s: %.0f points and %.1f objects "
+      "per frame\n",
+      a.frames, a.preset.c_str(), static_cast<unsigned long long>(a.seed), a.out.c_str(),
+      a.frames > 0 ? static_cast<double>(points) / static_cast<double>(a.frames) : 0.0,
+      a.frames > 0 ? static_cast<double>(objects) / static_cast<double>(a.frames) : 0.0);
+}
+
+}  // namespace
+
+void add_sim(CLI::App& app) {
+  auto* cmd = app.add_subcommand("sim",
+                                 "Write N frames of a synthetic preset (KITTI layout plus "
+                                 "per-point labels)");
+  auto a = std::make_shared<SimArgs>();
+  std::string presets;
+  for (const auto name : sim::preset_names()) {
+    presets += (presets.empty() ? "" : ", ") + std::string(name);
+  }
+  cmd->add_option("--out", a->out, "Data set folder to write (created if missing)")->required();
+  cmd->add_option("--preset", a->preset, "Scene preset: " + presets)->capture_default_str();
+  cmd->add_option("--frames", a->frames, "Number of frames")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1000000}));
+  cmd->add_option("--seed", a->seed, "Seed of the run")->capture_default_str();
+  cmd->add_option("--first", a->first, "Index of the first frame (its file name and seed)")
+      ->capture_default_str();
+  cmd->callback([a] { run_sim(*a); });
+}
+
+}  // namespace mixsup::cli

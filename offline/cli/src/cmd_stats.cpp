@@ -1,0 +1,108 @@
+// mixsup stats DIR: what a data set holds, so a user can check it before training on it.
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "mixsup/kitti/dataset.hpp"
+
+#include "commands.hpp"
+#include "progress.hpp"
+
+namespace mixsup::cli {
+namespace {
+
+struct Summary {
+  std::size_t count = 0;
+  double sum = 0.0;
+  double min = 0.0;
+  double max = 0.0;
+  std::vector<double> values;
+
+  void add(double v) {
+    min = count == 0 ? v : std::min(min, v);
+    max = count == 0 ? v : std::max(max, v);
+    sum += v;
+    ++count;
+    values.push_back(v);
+  }
+  [[nodiscard]] double mean() const { return count > 0 ? sum / static_cast<double>(count) : 0.0; }
+  [[nodiscard]] double median() {
+    if (values.empty()) {
+      return 0.0;
+    }
+    const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+    std::nth_element(values.begin(), mid, values.end());
+    return *mid;
+  }
+};
+
+void run_stats(const std::filesystem::path& dir, std::size_t limit) {
+  std::vector<std::string> ids = kitti::list_frames(dir);
+  if (limit > 0 && ids.size() > limit) {
+    ids.resize(limit);
+  }
+  Summary points;
+  // Per object type and difficulty; per type the points per object.
+  std::map<std::string, std::array<std::size_t, 4>> by_difficulty;
+  std::map<std::string, Summary> points_per_object;
+  bool point_labels = false;
+  Progress progress("stats", ids.size());
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    const io::Frame f = kitti::read_frame(dir, ids[i]);
+    point_labels = point_labels || f.has_point_labels();
+    points.add(static_cast<double>(f.points.size()));
+    for (const io::Object& o : f.objects) {
+      const std::string type(io::kitti_name(o.type));
+      by_difficulty[type][static_cast<std::size_t>(o.difficulty)] += 1;
+      if (o.type != io::ObjectType::dont_care) {
+        points_per_object[type].add(o.num_points);
+      }
+    }
+    progress.update(i + 1);
+  }
+  progress.finish();
+
+  std::printf("data set   %s\n", dir.c_str());
+  std::printf("frames     %zu%s\n", ids.size(), point_labels ? " (with point labels)" : "");
+  std::printf("points     mean %.0f, median %.0f, min %.0f, max %.0f per frame\n\n", points.mean(),
+              points.median(), points.min, points.max);
+  std::printf(
+      "| type | objects | Easy | Moderate | Hard | Unknown | points/object mean | median "
+      "| min | max |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (auto& [type, counts] : by_difficulty) {
+    const std::size_t total = counts[0] + counts[1] + counts[2] + counts[3];
+    Summary& pts = points_per_object[type];
+    if (type == "DontCare") {
+      std::printf("| %s | %zu | | | | | | | | |\n", type.c_str(), total);
+      continue;
+    }
+    std::printf("| %s | %zu | %zu | %zu | %zu | %zu | %.1f | %.0f | %.0f | %.0f |\n", type.c_str(),
+                total, counts[0], counts[1], counts[2], counts[3], pts.mean(), pts.median(),
+                pts.min, pts.max);
+  }
+  std::printf(
+      "\nDifficulty counts are exclusive (an Easy object is not also counted as Moderate).\n");
+}
+
+}  // namespace
+
+void add_stats(CLI::App& app) {
+  auto* cmd = app.add_subcommand("stats",
+                                 "Frames, points per frame, objects per class and "
+                                 "difficulty, points per object of a data set");
+  auto dir = std::make_shared<std::string>();
+  auto limit = std::make_shared<std::size_t>(0);
+  cmd->add_option("dir", *dir, "Data set folder (KITTI layout: velodyne/, label_2/, calib/)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("--limit", *limit, "Read only the first N frames (0: all)");
+  cmd->callback([dir, limit] { run_stats(*dir, *limit); });
+}
+
+}  // namespace mixsup::cli

@@ -1,0 +1,15 @@
+#pragma once
+// Each subcommand of the `mixsup` tool registers its options and its action on the app.
+
+namespace CLI {
+class App;
+}
+
+namespace mixsup::cli {
+
+void add_sim(CLI::App& app);
+void add_labels(CLI::App& app);
+void add_stats(CLI::App& app);
+void add_render(CLI::App& app);
+
+}  // namespace mixsup::cli

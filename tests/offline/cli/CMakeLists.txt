@@ -1,0 +1,32 @@
+# The `mixsup` tool end to end, as a user runs it: ctest starts the program (under the
+# cross-compiling emulator where there is one) and checks what it prints.
+set(_kitti ${PROJECT_SOURCE_DIR}/../shared/data/kitti)
+set(_work ${CMAKE_CURRENT_BINARY_DIR}/work)
+
+function(cli_test name regex)
+  add_test(NAME cli.${name} COMMAND mixsup ${ARGN})
+  set_tests_properties(cli.${name} PROPERTIES PASS_REGULAR_EXPRESSION "${regex}" LABELS offline)
+endfunction()
+
+cli_test(help "Subcommands:.*sim.*labels.*stats.*render" --help)
+cli_test(sim_help "--preset.*default" sim --help)
+cli_test(stats_kitti "frames +6.*\\| Car \\| 5 \\|.*\\| Cyclist \\| 1 \\|.*\\| Pedestrian \\| 2 \\|"
+         stats ${_kitti})
+cli_test(stats_missing_dir "does not exist" stats ${_work}/no-such-dir)
+cli_test(unknown_preset "mixsup sim: error: .*no-such-preset" sim --out ${_work}/x --preset
+         no-such-preset)
+cli_test(labels_bad_mode "mixsup labels: error: --mode" labels --data ${_kitti} --out
+         ${_work}/bad.json --mode halves)
+cli_test(render_kitti "wrote .*kitti000000.png" render --data ${_kitti} --frame 000000 --ahead
+         --colour intensity --out ${_work}/kitti000000.png)
+set_tests_properties(cli.render_kitti PROPERTIES FIXTURES_REQUIRED cli_work)
+set_tests_properties(cli.labels_bad_mode PROPERTIES FIXTURES_REQUIRED cli_work)
+add_test(NAME cli.make_work_dir COMMAND ${CMAKE_COMMAND} -E make_directory ${_work})
+set_tests_properties(cli.make_work_dir PROPERTIES FIXTURES_SETUP cli_work)
+
+# sim -> stats -> labels -> render on a small synthetic set: the whole offline chain.
+add_test(NAME cli.pipeline
+         COMMAND ${CMAKE_COMMAND} -DMIXSUP=$<TARGET_FILE:mixsup>
+                 "-DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR}" -DWORK=${_work}/pipeline
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/pipeline.cmake)
+set_tests_properties(cli.pipeline PROPERTIES LABELS offline TIMEOUT 600)
