@@ -10,7 +10,7 @@ namespace mixsup::render {
 namespace {
 
 constexpr Rgb kBackground{12, 12, 16};
-constexpr Rgb kGroundTruth{80, 230, 80};
+constexpr Rgb kGroundTruth{255, 255, 255};  // white: clear of every point colour
 constexpr Rgb kPrediction{255, 60, 200};
 constexpr Rgb kRing{45, 45, 55};
 

@@ -13,6 +13,7 @@
 #include "mixsup/geometry/nms.hpp"
 #include "mixsup/geometry/points_in_box.hpp"
 #include "mixsup/testing/alloc_counter.hpp"
+#include "mixsup/testing/heap_counting_test.hpp"
 
 #include "random_boxes.hpp"
 
@@ -22,20 +23,9 @@ namespace {
 using mixsup::testing::CountHeapCalls;
 using mixsup::testing::HeapCounts;
 
-// Keeps the compiler from eliding a paired allocation and release.
-template <typename T>
-void escape(T* p) {
-  asm volatile("" : : "g"(p) : "memory");
-}
+using mixsup::testing::escape;
 
-class GeometryAllocTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    if (!mixsup::testing::counting_available()) {
-      GTEST_SKIP() << "the sanitizer owns the allocator in this build";
-    }
-  }
-};
+using GeometryAllocTest = mixsup::testing::HeapCountingTest;
 
 TEST_F(GeometryAllocTest, CounterSeesEveryKindOfHeapCall) {
   HeapCounts c;

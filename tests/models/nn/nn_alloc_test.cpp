@@ -14,6 +14,7 @@
 #include "mixsup/nn/layers.hpp"
 #include "mixsup/nn/pillars.hpp"
 #include "mixsup/testing/alloc_counter.hpp"
+#include "mixsup/testing/heap_counting_test.hpp"
 
 #include "nn_reference.hpp"
 
@@ -23,19 +24,9 @@ namespace {
 using mixsup::testing::CountHeapCalls;
 using mixsup::testing::HeapCounts;
 
-template <typename T>
-void escape(T* p) {
-  asm volatile("" : : "g"(p) : "memory");
-}
+using mixsup::testing::escape;
 
-class NnAllocTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    if (!mixsup::testing::counting_available()) {
-      GTEST_SKIP() << "the sanitizer owns the allocator in this build";
-    }
-  }
-};
+using NnAllocTest = mixsup::testing::HeapCountingTest;
 
 TEST_F(NnAllocTest, CounterSeesHeapCalls) {
   HeapCounts c;

@@ -51,11 +51,12 @@ TEST(RenderBevTest, BoxesAndClustersAreDrawn) {
   const Image img = render_bev(f, BevView{}, Colouring::by_intensity, {objects, clusters, {}});
   // Front-left corner of the car (22, -9): col (60 + 9) * 10, row (60 - 22) * 10.
   const Rgb corner = img.at(690, 380);
-  EXPECT_GT(corner.g, 200);
-  EXPECT_LT(corner.r, 120);
+  EXPECT_EQ(corner.r, 255);  // ground truth is white
+  EXPECT_EQ(corner.g, 255);
+  EXPECT_EQ(corner.b, 255);
   // The DontCare row draws nothing at its corner (-18, 1).
   const Rgb dc = img.at(590, 780);
-  EXPECT_LT(dc.g, 100);
+  EXPECT_LT(dc.r, 100);
   // The cluster's point is drawn 3 x 3, brighter than the class colour.
   const Rgb cl = img.at(601, 501);
   EXPECT_GT(cl.r, 250);

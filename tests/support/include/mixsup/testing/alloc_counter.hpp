@@ -28,4 +28,11 @@ class CountHeapCalls {
   [[nodiscard]] HeapCounts counts() const noexcept;
 };
 
+// Keeps the compiler from eliding an allocation paired with its release (C++14 allows it),
+// so positive controls really reach the allocator.
+template <typename T>
+inline void escape(T* p) noexcept {
+  asm volatile("" : : "g"(p) : "memory");
+}
+
 }  // namespace mixsup::testing
