@@ -1,2 +1,3 @@
 add_subdirectory(dataset)
 add_subdirectory(kitti)
+add_subdirectory(weights)

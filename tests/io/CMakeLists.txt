@@ -20,3 +20,4 @@ mixsup_test(kitti_test
 target_compile_definitions(kitti_test PRIVATE
   MIXSUP_KITTI_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/kitti")
 target_include_directories(kitti_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/kitti)
+add_subdirectory(weights)
