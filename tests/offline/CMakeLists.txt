@@ -10,3 +10,4 @@ mixsup_test(sim_test
 add_subdirectory(labels)
 add_subdirectory(render)
 add_subdirectory(cli)
+add_subdirectory(train)
