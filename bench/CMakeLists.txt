@@ -9,3 +9,9 @@ mixsup_executable(conv_bench ROOM bench SOURCES conv_bench.cpp
                   DEPS mixsup::nn Eigen3::Eigen mixsup_bench_table)
 mixsup_executable(sim_bench ROOM bench SOURCES sim_bench.cpp
                   DEPS mixsup::sim mixsup_bench_table)
+mixsup_executable(detector_bench ROOM bench SOURCES detector_bench.cpp
+                  DEPS mixsup::detectors mixsup::sim mixsup_bench_table)
+mixsup_executable(ring_bench ROOM bench SOURCES ring_bench.cpp
+                  DEPS mixsup::runtime_concurrency mixsup_bench_table)
+mixsup_executable(runtime_bench ROOM bench SOURCES runtime_bench.cpp
+                  DEPS mixsup::runtime_pipeline mixsup::sim mixsup_bench_table)

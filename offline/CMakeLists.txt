@@ -1,5 +1,6 @@
 add_subdirectory(sim)
 add_subdirectory(labels)
 add_subdirectory(render)
+add_subdirectory(eval)
 add_subdirectory(cli)
 add_subdirectory(train)

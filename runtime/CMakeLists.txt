@@ -1,1 +1,5 @@
-# Libraries of this room are added here as they arrive (see README.md).
+# Libraries of this room (see README.md). Order matters: a library's dependencies come first.
+add_subdirectory(memory)
+add_subdirectory(stats)
+add_subdirectory(concurrency)
+add_subdirectory(pipeline)

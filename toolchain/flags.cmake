@@ -20,6 +20,12 @@ if(MIXSUP_WERROR)
   target_compile_options(mixsup_flags INTERFACE -Werror)
 endif()
 
+# GCC 12 at -O3 warns falsely about overlapping memcpy inside std::string concatenation
+# (GCC bug 105329); -O2 builds keep the warning.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(mixsup_flags INTERFACE $<$<CONFIG:Release>:-Wno-restrict>)
+endif()
+
 if(MIXSUP_NATIVE)
   if(CMAKE_CROSSCOMPILING)
     message(FATAL_ERROR "MIXSUP_NATIVE makes no sense in a cross build: name the target CPU")

@@ -3,7 +3,9 @@
 mixsup_library(mixsup_nn ROOM models
   SOURCES
     src/conv.cpp
+    src/frozen_graph.cpp
     src/gemm.cpp
+    src/graph.cpp
     src/layers.cpp
     src/pillars.cpp
   DEPS Eigen3::Eigen)

@@ -1,6 +1,9 @@
 if(NOT TARGET CLI11::CLI11)
   find_package(CLI11 REQUIRED)
 endif()
+if(NOT TARGET nlohmann_json::nlohmann_json)
+  find_package(nlohmann_json 3 REQUIRED)
+endif()
 
 mixsup_executable(mixsup ROOM offline
   SOURCES
@@ -9,4 +12,10 @@ mixsup_executable(mixsup ROOM offline
     src/cmd_render.cpp
     src/cmd_sim.cpp
     src/cmd_stats.cpp
-  DEPS mixsup::kitti mixsup::labels mixsup::render mixsup::sim CLI11::CLI11)
+    src/cmd_train.cpp
+    src/cmd_detect.cpp
+    src/cmd_eval.cpp
+    src/cmd_export.cpp
+    src/cmd_compare.cpp
+  DEPS mixsup::kitti mixsup::labels mixsup::render mixsup::sim mixsup::train_loop
+       mixsup::train_graph mixsup::model mixsup::detectors mixsup::eval nlohmann_json::nlohmann_json CLI11::CLI11)

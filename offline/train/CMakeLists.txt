@@ -10,3 +10,48 @@ mixsup_library(mixsup_train_nn ROOM offline
     nn/src/optim.cpp
   DEPS mixsup::nn Eigen3::Eigen)
 add_library(mixsup::train_nn ALIAS mixsup_train_nn)
+
+# MixSup center-based assignment, the CenterPoint losses and training augmentation
+# (assign/README.md; issue 5, section 2).
+mixsup_library(mixsup_train_assign ROOM offline
+  INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/assign/include
+  SOURCES
+    assign/src/assign.cpp
+    assign/src/augment.cpp
+    assign/src/bev_index.cpp
+    assign/src/gt_database.cpp
+    assign/src/head_geometry.cpp
+    assign/src/loss.cpp
+    assign/src/sample.cpp
+  DEPS mixsup::geometry mixsup::dataset mixsup::labels)
+add_library(mixsup::train_assign ALIAS mixsup_train_assign)
+
+# The network container's learning side: GraphTrainer (training / eval forward, backward,
+# data-parallel replicas, checkpoints) and export to the frozen-weights file.
+if(NOT TARGET nlohmann_json::nlohmann_json)
+  find_package(nlohmann_json 3 REQUIRED)
+endif()
+if(NOT TARGET Threads::Threads)
+  find_package(Threads REQUIRED)
+endif()
+mixsup_library(mixsup_train_graph ROOM offline
+  INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/graph/include
+  SOURCES
+    graph/src/checkpoint.cpp
+    graph/src/graph_export.cpp
+    graph/src/graph_trainer.cpp
+  DEPS mixsup::train_nn mixsup::nn mixsup::weights nlohmann_json::nlohmann_json
+       Threads::Threads)
+add_library(mixsup::train_graph ALIAS mixsup_train_graph)
+
+# The detector training loop (issue 5, section 2): training data in memory, batches prepared
+# on 2 threads, MixSup assignment and losses, GraphTrainer steps, checkpoints, export.
+mixsup_library(mixsup_train_loop ROOM offline
+  INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/loop/include
+  SOURCES
+    loop/src/prepared_batch.cpp
+    loop/src/train_loop.cpp
+    loop/src/training_data.cpp
+  DEPS mixsup::train_graph mixsup::train_assign mixsup::detectors mixsup::model mixsup::kitti
+       mixsup::labels nlohmann_json::nlohmann_json Threads::Threads)
+add_library(mixsup::train_loop ALIAS mixsup_train_loop)

@@ -21,3 +21,8 @@ target_compile_definitions(kitti_test PRIVATE
   MIXSUP_KITTI_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/kitti")
 target_include_directories(kitti_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/kitti)
 add_subdirectory(weights)
+
+mixsup_test(model_test
+  SOURCES model/config_json_test.cpp
+  DEPS mixsup::model
+  LABELS io)

@@ -15,3 +15,4 @@ mixsup_test(geometry_alloc_test
   LABELS models)
 
 add_subdirectory(nn)
+add_subdirectory(detectors)

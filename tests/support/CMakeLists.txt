@@ -7,3 +7,20 @@ target_include_directories(mixsup_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(mixsup_alloc_counter PRIVATE mixsup::flags)
 set_target_properties(mixsup_alloc_counter PROPERTIES MIXSUP_ROOM tests)
 add_library(mixsup::alloc_counter ALIAS mixsup_alloc_counter)
+
+# pthread_mutex_lock counting by interposition (the "no mutex on the hot path" proof).
+add_library(mixsup_mutex_counter OBJECT mutex_counter.cpp)
+target_include_directories(mixsup_mutex_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mixsup_mutex_counter PRIVATE mixsup::flags PUBLIC ${CMAKE_DL_LIBS})
+set_target_properties(mixsup_mutex_counter PROPERTIES MIXSUP_ROOM tests)
+add_library(mixsup::mutex_counter ALIAS mixsup_mutex_counter)
+
+# Whether threads can start (qemu-user on the build VMs hangs on the first thread): header
+# only; emulated builds get MIXSUP_TESTS_EMULATED and probe in a child process.
+add_library(mixsup_test_threads INTERFACE)
+target_include_directories(mixsup_test_threads INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+if(CMAKE_CROSSCOMPILING_EMULATOR)
+  target_compile_definitions(mixsup_test_threads INTERFACE MIXSUP_TESTS_EMULATED)
+endif()
+set_target_properties(mixsup_test_threads PROPERTIES MIXSUP_ROOM tests)
+add_library(mixsup::test_threads ALIAS mixsup_test_threads)

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "mixsup/kitti/dataset.hpp"
+#include "mixsup/kitti/label.hpp"
 #include "mixsup/labels/label_set_file.hpp"
 #include "mixsup/render/bev.hpp"
 
@@ -24,6 +25,7 @@ struct RenderArgs {
   std::string out;
   std::string colour = "class";
   std::string labels;
+  std::string predictions;
   float range = 60.0F;
   bool ahead_only = false;
   float ppm = 10.0F;
@@ -78,6 +80,15 @@ void run_render(const RenderArgs& a) {
     overlays.ground_truth = boxes;
     overlays.clusters = clusters;
   }
+  std::vector<io::Object> predicted;
+  if (!a.predictions.empty()) {
+    const std::filesystem::path file = std::filesystem::path(a.predictions) / (frame.id + ".txt");
+    if (!std::filesystem::exists(file)) {
+      throw std::invalid_argument("no result file " + file.string());
+    }
+    predicted = kitti::read_label_file(file, frame.calib.value_or(io::Calib{}));
+    overlays.predictions = predicted;
+  }
   const render::Colouring colouring = parse_colouring(a.colour);
   if (colouring == render::Colouring::by_class && !frame.has_point_labels()) {
     std::fprintf(stderr, "mixsup render: frame %s has no point labels; colouring by intensity\n",
@@ -85,9 +96,10 @@ void run_render(const RenderArgs& a) {
   }
   const render::Image img = render::render_bev(frame, view, colouring, overlays);
   render::write_png(a.out, img);
-  std::printf("wrote %s (%d x %d px, %zu points, %zu boxes, %zu clusters)\n", a.out.c_str(),
-              img.width, img.height, frame.points.size(),
-              a.labels.empty() ? frame.objects.size() : boxes.size(), clusters.size());
+  std::printf("wrote %s (%d x %d px, %zu points, %zu boxes, %zu clusters, %zu predictions)\n",
+              a.out.c_str(), img.width, img.height, frame.points.size(),
+              a.labels.empty() ? frame.objects.size() : boxes.size(), clusters.size(),
+              predicted.size());
 }
 
 }  // namespace
@@ -108,6 +120,9 @@ void add_render(CLI::App& app) {
                   "Label set (JSON from `mixsup labels`): draw its boxes and clusters instead of "
                   "the ground truth")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--predictions", a->predictions,
+                  "Folder of KITTI result files (mixsup detect): draws this frame's detections "
+                  "in magenta");
   cmd->add_option("--range", a->range, "Half width of the view in metres")
       ->capture_default_str()
       ->check(CLI::Range(1.0F, 200.0F));

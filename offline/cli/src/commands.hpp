@@ -11,5 +11,10 @@ void add_sim(CLI::App& app);
 void add_labels(CLI::App& app);
 void add_stats(CLI::App& app);
 void add_render(CLI::App& app);
+void add_train(CLI::App& app);
+void add_detect(CLI::App& app);
+void add_eval(CLI::App& app);
+void add_export(CLI::App& app);
+void add_compare(CLI::App& app);
 
 }  // namespace mixsup::cli

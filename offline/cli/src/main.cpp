@@ -10,12 +10,18 @@
 int main(int argc, char** argv) {
   CLI::App app{
       "mixsup: label-efficient LiDAR 3D detection (MixSup). Synthetic data, mixed-grained "
-      "labels, statistics and pictures of KITTI-layout data sets."};
+      "labels, statistics and pictures of KITTI-layout data sets; training, detection, evaluation "
+      "and export of the centerpoint-pillar detector."};
   app.require_subcommand(1);
   mixsup::cli::add_sim(app);
   mixsup::cli::add_labels(app);
   mixsup::cli::add_stats(app);
   mixsup::cli::add_render(app);
+  mixsup::cli::add_train(app);
+  mixsup::cli::add_detect(app);
+  mixsup::cli::add_eval(app);
+  mixsup::cli::add_export(app);
+  mixsup::cli::add_compare(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -7,3 +7,16 @@ mixsup_test(train_nn_test
     nn/optim_test.cpp
   DEPS mixsup::train_nn mixsup::nn
   LABELS offline)
+
+add_subdirectory(assign)
+
+# offline/train/graph: the network container (trainer, checkpoints, export, toy task).
+mixsup_test(train_graph_test
+  SOURCES
+    graph/checkpoint_test.cpp
+    graph/export_test.cpp
+    graph/graph_trainer_test.cpp
+    graph/toy_task_test.cpp
+  DEPS mixsup::train_graph mixsup::train_nn mixsup::nn mixsup::weights mixsup::test_threads
+  LABELS offline)
+add_subdirectory(loop)

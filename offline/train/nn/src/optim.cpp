@@ -29,6 +29,28 @@ Adam::Adam(std::vector<ParamRef> params, AdamConfig config)
   }
 }
 
+void Adam::restore(std::int64_t steps, std::vector<std::vector<double>> first,
+                   std::vector<std::vector<double>> second) {
+  if (steps < 0) {
+    throw TrainError("Adam::restore: negative step count " + std::to_string(steps));
+  }
+  if (first.size() != params_.size() || second.size() != params_.size()) {
+    throw TrainError("Adam::restore: state for " + std::to_string(first.size()) + " / " +
+                     std::to_string(second.size()) + " parameters, the optimiser has " +
+                     std::to_string(params_.size()));
+  }
+  for (std::size_t i = 0; i < params_.size(); ++i) {
+    if (first[i].size() != params_[i].value.size() || second[i].size() != params_[i].value.size()) {
+      throw TrainError("Adam::restore: moments of parameter " + std::to_string(i) + " have " +
+                       std::to_string(first[i].size()) + " / " + std::to_string(second[i].size()) +
+                       " values, the parameter " + std::to_string(params_[i].value.size()));
+    }
+  }
+  steps_ = steps;
+  m_ = std::move(first);
+  v_ = std::move(second);
+}
+
 void Adam::step(double lr) {
   if (!(lr >= 0.0)) {
     throw TrainError("Adam::step: learning rate must be >= 0, got " + std::to_string(lr));

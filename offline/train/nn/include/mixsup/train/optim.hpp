@@ -44,6 +44,12 @@ class Adam {
   // Moments of parameter i (for checkpoints and tests).
   [[nodiscard]] std::span<const double> first_moment(std::size_t i) const { return m_.at(i); }
   [[nodiscard]] std::span<const double> second_moment(std::size_t i) const { return v_.at(i); }
+  [[nodiscard]] std::size_t size() const noexcept { return params_.size(); }
+  // Puts back the state of a checkpoint (step count and both moments of every parameter, in
+  // the order given to the constructor), so training resumes with the same numbers. Throws
+  // TrainError for a negative step or a moment count or size that does not match.
+  void restore(std::int64_t steps, std::vector<std::vector<double>> first,
+               std::vector<std::vector<double>> second);
 
  private:
   std::vector<ParamRef> params_;

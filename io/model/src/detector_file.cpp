@@ -1,0 +1,56 @@
+#include "mixsup/model/detector_file.hpp"
+
+#include <exception>
+#include <string>
+#include <utility>
+
+#include "mixsup/detectors/architecture.hpp"
+#include "mixsup/model/config_json.hpp"
+
+namespace mixsup::model {
+namespace {
+
+std::string shape_text(const std::vector<std::int64_t>& shape) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < shape.size(); ++i) {
+    s += (i == 0 ? "" : ", ") + std::to_string(shape[i]);
+  }
+  return s + "]";
+}
+
+}  // namespace
+
+weights::Error load_frozen_detector(const std::filesystem::path& path, FrozenDetector& out,
+                                    weights::LoadOptions options) noexcept {
+  try {
+    FrozenDetector d;
+    weights::Expectation expect;
+    expect.architecture = std::string(detectors::kCenterPointPillar);
+    if (weights::Error e = weights::load_weights(path, expect, d.file, options); !e.ok()) {
+      return e;
+    }
+    const std::string where = path.string();
+    if (std::string problem = config_from_json(d.file.config_json(), d.config); !problem.empty()) {
+      return {weights::ErrorCode::bad_config, where + ": config: " + problem};
+    }
+    d.graph = detectors::build_graph(d.config);
+    for (const nn::ParamSpec& p : d.graph.frozen_params()) {
+      const weights::TensorInfo* t = d.file.find(p.name);
+      if (t == nullptr) {
+        return {weights::ErrorCode::missing_tensor,
+                where + ": no tensor \"" + p.name + "\", which the config's network needs"};
+      }
+      if (t->shape != p.shape) {
+        return {weights::ErrorCode::wrong_shape, where + ": tensor \"" + p.name + "\" is " +
+                                                     shape_text(t->shape) + ", the config needs " +
+                                                     shape_text(p.shape)};
+      }
+    }
+    out = std::move(d);
+    return {};
+  } catch (const std::exception& e) {
+    return {weights::ErrorCode::invalid_argument, path.string() + ": " + e.what()};
+  }
+}
+
+}  // namespace mixsup::model

@@ -1,0 +1,88 @@
+#pragma once
+// The centerpoint-pillar detector's configuration: everything the network, its pre-processing
+// (pillarisation) and its post-processing (decoding, NMS) need. The frozen-weights file stores
+// it (io/model writes it as JSON), so a runtime rebuilds exactly the trained network.
+//
+// Why these defaults: on this 2-core host the default forward must take <= 25 ms on one core
+// (issue 5), and a 3x3 convolution costs 18 * c_in * c_out FLOP per output pixel. At the
+// ~90-100 GFLOP/s the convolutions reach with -march=native (bench/conv_bench) that leaves about
+// 1.5-2 GFLOP. So: the camera's half-space only (x in [0, 51.2) m, y in [-25.6, 25.6) m, where
+// KITTI-style evaluation scores objects), 0.32 m pillars (a 160 x 160 canvas), the first block
+// already at stride 2, and the head at stride 2 (0.64 m cells, the resolution of CenterPoint's
+// nuScenes pillar model at 0.8 m). bench/detector_bench measures the result.
+
+#include <array>
+#include <cstdint>
+#include <string_view>
+
+namespace mixsup::detectors {
+
+inline constexpr std::string_view kCenterPointPillar = "centerpoint-pillar";
+inline constexpr int kNumClasses = 3;  // io::ObjectClass order: car, pedestrian, cyclist
+inline constexpr int kPointFeatures =
+    9;  // x y z i, offsets to pillar mean (3), to pillar centre (2)
+inline constexpr int kRegressionChannels = 8;  // dx dy z log l, w, h sin cos
+
+// The point-cloud region and its pillar grid. Rows of the canvas index y, columns index x.
+struct PillarGrid {
+  float x_min = 0.0F;
+  float x_max = 51.2F;
+  float y_min = -25.6F;
+  float y_max = 25.6F;
+  float z_min = -3.0F;
+  float z_max = 1.0F;
+  float pillar = 0.32F;  // metres, square pillars
+
+  [[nodiscard]] int width() const noexcept;   // columns (x)
+  [[nodiscard]] int height() const noexcept;  // rows (y)
+};
+
+struct Capacity {
+  std::int32_t max_points = 150'000;  // per frame; more are truncated and counted
+  std::int32_t max_pillars = 16'000;  // non-empty pillars; points of further pillars dropped
+};
+
+struct Backbone {
+  int pfn_channels = 32;
+  // Three blocks, each a stride-2 3x3 convolution then `convs` stride-1 3x3 convolutions.
+  std::array<int, 3> channels = {32, 64, 128};
+  std::array<int, 3> convs = {1, 2, 2};
+  // Each block's output is brought to the head's stride (that of block 0) by a transposed
+  // convolution (stride 1, 2, 4: stride 1 is a 1x1 convolution) with this many channels.
+  int up_channels = 32;
+  int head_channels = 48;  // the shared 3x3 convolution before the two output convolutions
+  // Training only: the running statistics' update rate (CenterPoint's 0.01). A short run needs
+  // more, or its eval-form batch norm still remembers the initial statistics.
+  float bn_momentum = 0.01F;
+};
+
+enum class NmsKind : std::uint8_t { circle, rotated };
+
+struct Decode {
+  float score_threshold = 0.1F;
+  int pre_max = 500;   // candidates (local heatmap maxima above the threshold) kept by score
+  int post_max = 100;  // detections per frame
+  NmsKind nms = NmsKind::rotated;
+  float nms_iou = 0.1F;  // rotated: suppress above this BEV IoU (same class)
+  // circle: CenterPoint's per-class centre distances in metres (its "min_radius" are squared).
+  std::array<float, kNumClasses> circle_radius = {2.0F, 0.5F, 0.8F};
+};
+
+struct Config {
+  PillarGrid grid{};
+  Capacity capacity{};
+  Backbone backbone{};
+  Decode decode{};
+
+  // The head's map: stride 2 of the canvas.
+  [[nodiscard]] int head_stride() const noexcept { return 2; }
+  [[nodiscard]] int head_width() const noexcept;
+  [[nodiscard]] int head_height() const noexcept;
+  [[nodiscard]] float head_cell() const noexcept { return grid.pillar * 2.0F; }
+};
+
+// Empty when valid, otherwise what is wrong ("grid: x_max must exceed x_min"). Checked by
+// build_graph and by io/model when a file's config is read.
+[[nodiscard]] std::string_view validate(const Config& config) noexcept;
+
+}  // namespace mixsup::detectors

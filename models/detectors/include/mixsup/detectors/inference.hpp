@@ -1,0 +1,97 @@
+#pragma once
+// One frame through a frozen centerpoint-pillar model: pillarise, run the network, decode.
+// `mixsup detect` and the in-vehicle runtime both run frames through this class, so their
+// detections agree by construction (and a test checks it). The caller owns all per-frame
+// memory: InferenceStorage below for offline use, the runtime's arena in the vehicle.
+
+#include <cstddef>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mixsup/detectors/config.hpp"
+#include "mixsup/detectors/decode.hpp"
+#include "mixsup/detectors/pillarize.hpp"
+#include "mixsup/nn/aligned_buffer.hpp"
+#include "mixsup/nn/frozen_graph.hpp"
+#include "mixsup/nn/graph.hpp"
+
+namespace mixsup::detectors {
+
+struct InferenceBuffers {
+  PillarBuffers pillars;             // features 64-byte aligned
+  std::span<float> graph_workspace;  // 64-byte aligned
+  DecodeScratch decode;
+  std::span<Detection> detections;  // post_max
+};
+
+struct InferenceResult {
+  nn::Status status = nn::Status::ok;
+  PillarStats pillars{};
+  DecodeResult decode{};
+  std::span<const Detection> detections;  // into InferenceBuffers::detections
+  int failed_node = -1;                   // the graph node that failed, if the network did
+};
+
+class Inference {
+ public:
+  // Start-up: plans the network at the config's capacity (throws std::invalid_argument for a
+  // graph that does not fit the config).
+  Inference(const Config& config, nn::Graph graph);
+
+  // Binds the frozen tensors (see nn::FrozenGraph::bind).
+  nn::Status bind(const std::function<std::span<const float>(std::string_view)>& lookup,
+                  std::string* problem = nullptr);
+
+  [[nodiscard]] const Config& config() const noexcept { return config_; }
+  [[nodiscard]] const nn::GraphPlan& graph_plan() const noexcept { return graph_.plan(); }
+  [[nodiscard]] PillarBufferSizes pillar_sizes() const noexcept;
+  [[nodiscard]] std::size_t graph_workspace_floats() const noexcept;
+  [[nodiscard]] DecodeScratchSizes decode_sizes() const noexcept;
+
+  // The three stages, for hosts that time them separately; run() does all three. Each checks
+  // its buffers; none allocates or throws.
+  [[nodiscard]] PillarStats preprocess(std::span<const geometry::Point> points,
+                                       const InferenceBuffers& buffers) noexcept;
+  [[nodiscard]] nn::Status network(const PillarStats& pillars,
+                                   const InferenceBuffers& buffers) noexcept;
+  [[nodiscard]] DecodeResult postprocess(const InferenceBuffers& buffers) noexcept;
+
+  [[nodiscard]] InferenceResult run(std::span<const geometry::Point> points,
+                                    const InferenceBuffers& buffers) noexcept;
+
+  // The raw head outputs of the last network() call (logits {1,h,w,3}, regression {1,h,w,8}).
+  [[nodiscard]] nn::ConstTensor heatmap() const noexcept;
+  [[nodiscard]] nn::ConstTensor regression() const noexcept;
+  [[nodiscard]] int failed_node() const noexcept { return graph_.failed_node(); }
+
+ private:
+  Config config_;
+  nn::FrozenGraph graph_;
+  std::size_t heatmap_index_ = 0;
+  std::size_t regression_index_ = 1;
+};
+
+// Heap-owned buffers of the sizes an Inference needs (offline tools and tests).
+class InferenceStorage {
+ public:
+  explicit InferenceStorage(const Inference& inference);
+  [[nodiscard]] InferenceBuffers buffers() noexcept;
+
+ private:
+  nn::AlignedBuffer features_;
+  std::vector<std::int32_t> pillar_of_point_;
+  std::vector<nn::BevCoord> coords_;
+  std::vector<std::int32_t> cells_;
+  std::vector<float> sums_;
+  nn::AlignedBuffer workspace_;
+  std::vector<float> logits_;
+  std::vector<std::int32_t> classes_, pixels_, order_, nms_order_, keep_;
+  std::vector<geometry::Box> boxes_;
+  std::vector<float> scores_;
+  std::vector<geometry::BevFootprint> footprints_;
+  std::vector<Detection> detections_;
+};
+
+}  // namespace mixsup::detectors

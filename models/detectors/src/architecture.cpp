@@ -1,0 +1,44 @@
+#include "mixsup/detectors/architecture.hpp"
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace mixsup::detectors {
+
+nn::Graph build_graph(const Config& config) {
+  if (const std::string_view problem = validate(config); !problem.empty()) {
+    throw std::invalid_argument("centerpoint-pillar config: " + std::string(problem));
+  }
+  const Backbone& b = config.backbone;
+  nn::Graph g;
+  nn::LayerOptions bn;
+  bn.bn_momentum = b.bn_momentum;
+  const int points = g.input(std::string(kPointsInput), kPointFeatures);
+  const int pfn = g.linear("pfn", points, b.pfn_channels, bn);
+  const int pillars = g.pillar_max("pfn.max", pfn);
+  int x = g.scatter_to_bev("scatter", pillars, config.grid.height(), config.grid.width());
+
+  std::vector<int> ups;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const std::string block = "block" + std::to_string(i);
+    x = g.conv2d(block + ".0", x, b.channels[i], 3, 2, bn);
+    for (int j = 1; j <= b.convs[i]; ++j) {
+      x = g.conv2d(block + "." + std::to_string(j), x, b.channels[i], 3, 1, bn);
+    }
+    // Block i sits at stride 2^(i+1); the head at stride 2.
+    const std::string up = "up" + std::to_string(i);
+    ups.push_back(i == 0 ? g.conv2d(up, x, b.up_channels, 1, 1, bn)
+                         : g.conv_transpose2d(up, x, b.up_channels, 1 << i, bn));
+  }
+  const int neck = g.concat("neck", ups);
+  const int shared = g.conv2d("head.shared", neck, b.head_channels, 3, 1, bn);
+  const nn::LayerOptions logits{
+      .bias = true, .batch_norm = false, .activation = nn::Activation::none};
+  g.mark_output(g.conv2d(std::string(kHeatmapOutput), shared, kNumClasses, 3, 1, logits));
+  g.mark_output(
+      g.conv2d(std::string(kRegressionOutput), shared, kRegressionChannels, 3, 1, logits));
+  return g;
+}
+
+}  // namespace mixsup::detectors

@@ -1,0 +1,91 @@
+#include "mixsup/detectors/config.hpp"
+
+#include <cmath>
+
+namespace mixsup::detectors {
+namespace {
+
+// Cells along an extent; the extent must be a whole number of pillars (checked by validate).
+int cells(float min, float max, float pillar) noexcept {
+  return static_cast<int>(std::lround(static_cast<double>(max - min) / pillar));
+}
+
+bool whole_cells(float min, float max, float pillar) noexcept {
+  const double n = static_cast<double>(max - min) / pillar;
+  return std::abs(n - std::round(n)) < 1e-4;
+}
+
+}  // namespace
+
+int PillarGrid::width() const noexcept {
+  return cells(x_min, x_max, pillar);
+}
+int PillarGrid::height() const noexcept {
+  return cells(y_min, y_max, pillar);
+}
+
+int Config::head_width() const noexcept {
+  return grid.width() / head_stride();
+}
+int Config::head_height() const noexcept {
+  return grid.height() / head_stride();
+}
+
+std::string_view validate(const Config& config) noexcept {
+  const PillarGrid& g = config.grid;
+  for (float v : {g.x_min, g.x_max, g.y_min, g.y_max, g.z_min, g.z_max, g.pillar}) {
+    if (!std::isfinite(v)) {
+      return "grid: every bound and the pillar size must be finite";
+    }
+  }
+  if (!(g.pillar > 0.0F)) {
+    return "grid: pillar must be > 0";
+  }
+  if (!(g.x_max > g.x_min) || !(g.y_max > g.y_min) || !(g.z_max > g.z_min)) {
+    return "grid: each max must exceed its min";
+  }
+  if (!whole_cells(g.x_min, g.x_max, g.pillar) || !whole_cells(g.y_min, g.y_max, g.pillar)) {
+    return "grid: x and y extents must be whole numbers of pillars";
+  }
+  // Three stride-2 blocks: the canvas must halve three times.
+  if (g.width() % 8 != 0 || g.height() % 8 != 0 || g.width() > 4096 || g.height() > 4096) {
+    return "grid: the canvas (extent / pillar) must be a multiple of 8 cells, at most 4096";
+  }
+  const Capacity& c = config.capacity;
+  if (c.max_points < 1 || c.max_pillars < 1) {
+    return "capacity: max_points and max_pillars must be >= 1";
+  }
+  if (c.max_points > 10'000'000 || c.max_pillars > 1'000'000) {
+    return "capacity: max_points <= 10,000,000 and max_pillars <= 1,000,000";
+  }
+  const Backbone& b = config.backbone;
+  bool widths_ok = b.pfn_channels >= 1 && b.up_channels >= 1 && b.head_channels >= 1;
+  for (int i = 0; i < 3; ++i) {
+    widths_ok = widths_ok && b.channels[static_cast<std::size_t>(i)] >= 1 &&
+                b.convs[static_cast<std::size_t>(i)] >= 0;
+  }
+  if (!widths_ok || b.pfn_channels > 1024 || b.head_channels > 1024) {
+    return "backbone: channel counts must be in [1, 1024] and conv counts >= 0";
+  }
+  if (!(b.bn_momentum > 0.0F && b.bn_momentum <= 1.0F)) {
+    return "backbone: bn_momentum must be in (0, 1]";
+  }
+  const Decode& d = config.decode;
+  if (!(d.score_threshold > 0.0F && d.score_threshold < 1.0F)) {
+    return "decode: score_threshold must be in (0, 1)";
+  }
+  if (d.pre_max < 1 || d.post_max < 1 || d.post_max > d.pre_max || d.pre_max > 100'000) {
+    return "decode: need 1 <= post_max <= pre_max <= 100000";
+  }
+  if (!(d.nms_iou >= 0.0F && d.nms_iou <= 1.0F)) {
+    return "decode: nms_iou must be in [0, 1]";
+  }
+  for (float r : d.circle_radius) {
+    if (!(r >= 0.0F) || !std::isfinite(r)) {
+      return "decode: circle radii must be finite and >= 0";
+    }
+  }
+  return {};
+}
+
+}  // namespace mixsup::detectors

@@ -1,0 +1,193 @@
+#include "mixsup/detectors/decode.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mixsup::detectors {
+namespace {
+
+// Sizes regress as logs; beyond e^6 (403 m) a box is garbage, and exp must not overflow.
+constexpr float kMaxLogSize = 6.0F;
+
+float sigmoid(float x) noexcept {
+  return x >= 0.0F ? 1.0F / (1.0F + std::exp(-x)) : std::exp(x) / (1.0F + std::exp(x));
+}
+
+bool shape_is(const nn::Shape& s, std::ptrdiff_t h, std::ptrdiff_t w, std::ptrdiff_t c) noexcept {
+  return s.n == 1 && s.h == h && s.w == w && s.c == c;
+}
+
+}  // namespace
+
+DecodeScratchSizes decode_scratch_sizes(const Config& config) noexcept {
+  return {.candidates = static_cast<std::size_t>(config.decode.pre_max)};
+}
+
+geometry::Box decode_box(const Config& config, std::int32_t row, std::int32_t col,
+                         std::span<const float, kRegressionChannels> reg) noexcept {
+  const float cell = config.head_cell();
+  const auto size = [&](float log_size) {
+    return std::exp(std::clamp(log_size, -kMaxLogSize, kMaxLogSize));
+  };
+  return {
+      .x = config.grid.x_min + (static_cast<float>(col) + reg[0]) * cell,
+      .y = config.grid.y_min + (static_cast<float>(row) + reg[1]) * cell,
+      .z = reg[2],
+      .l = size(reg[3]),
+      .w = size(reg[4]),
+      .h = size(reg[5]),
+      .yaw = geometry::normalize_yaw(std::atan2(reg[6], reg[7])),
+  };
+}
+
+DecodeResult decode(const Config& config, nn::ConstTensor heatmap, nn::ConstTensor regression,
+                    DecodeScratch scratch, std::span<Detection> out) noexcept {
+  DecodeResult result;
+  const std::ptrdiff_t h = config.head_height();
+  const std::ptrdiff_t w = config.head_width();
+  if (!shape_is(heatmap.shape(), h, w, kNumClasses) ||
+      !shape_is(regression.shape(), h, w, kRegressionChannels)) {
+    result.status = nn::Status::shape_mismatch;
+    return result;
+  }
+  const std::size_t cap = decode_scratch_sizes(config).candidates;
+  if (scratch.logits.size() < cap || scratch.classes.size() < cap || scratch.pixels.size() < cap ||
+      scratch.order.size() < cap || scratch.boxes.size() < cap || scratch.scores.size() < cap ||
+      scratch.nms_order.size() < cap || scratch.keep.size() < cap ||
+      scratch.footprints.size() < cap) {
+    result.status = nn::Status::scratch_too_small;
+    return result;
+  }
+
+  // Collect local maxima above the threshold, keeping the best `cap` in a min-heap of slots.
+  // Comparing logits avoids an exp per pixel; ties between neighbours go to the lower index.
+  const float p = config.decode.score_threshold;
+  const float threshold = std::log(p / (1.0F - p));
+  const float* hm = heatmap.data();
+  std::span<std::int32_t> heap = scratch.order;
+  std::size_t used = 0;
+  const auto worse = [&](std::int32_t a, std::int32_t b) {  // heap order: min at the front
+    const auto sa = static_cast<std::size_t>(a);
+    const auto sb = static_cast<std::size_t>(b);
+    if (scratch.logits[sa] != scratch.logits[sb]) {
+      return scratch.logits[sa] > scratch.logits[sb];
+    }
+    return scratch.pixels[sa] * kNumClasses + scratch.classes[sa] <
+           scratch.pixels[sb] * kNumClasses + scratch.classes[sb];
+  };
+  for (std::ptrdiff_t r = 0; r < h; ++r) {
+    for (std::ptrdiff_t c = 0; c < w; ++c) {
+      for (int k = 0; k < kNumClasses; ++k) {
+        const std::ptrdiff_t at = (r * w + c) * kNumClasses + k;
+        const float v = hm[at];
+        if (!(v > threshold)) {
+          continue;
+        }
+        bool peak = true;
+        for (std::ptrdiff_t dr = -1; dr <= 1 && peak; ++dr) {
+          for (std::ptrdiff_t dc = -1; dc <= 1; ++dc) {
+            const std::ptrdiff_t rr = r + dr;
+            const std::ptrdiff_t cc = c + dc;
+            if ((dr == 0 && dc == 0) || rr < 0 || rr >= h || cc < 0 || cc >= w) {
+              continue;
+            }
+            const std::ptrdiff_t other = (rr * w + cc) * kNumClasses + k;
+            if (hm[other] > v || (hm[other] == v && other < at)) {
+              peak = false;
+              break;
+            }
+          }
+        }
+        if (!peak) {
+          continue;
+        }
+        ++result.candidates;
+        std::size_t slot = used;
+        if (used == cap) {
+          const auto worst = static_cast<std::size_t>(heap[0]);
+          if (!(v > scratch.logits[worst])) {
+            continue;
+          }
+          std::pop_heap(heap.begin(), heap.begin() + static_cast<std::ptrdiff_t>(used), worse);
+          slot = worst;
+          --used;
+        }
+        scratch.logits[slot] = v;
+        scratch.classes[slot] = k;
+        scratch.pixels[slot] = static_cast<std::int32_t>(r * w + c);
+        heap[used++] = static_cast<std::int32_t>(slot);
+        std::push_heap(heap.begin(), heap.begin() + static_cast<std::ptrdiff_t>(used), worse);
+      }
+    }
+  }
+
+  // Order the slots by class, then best first, and decode them into that order.
+  std::span<std::int32_t> order = scratch.order.first(used);
+  std::sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) {
+    const auto sa = static_cast<std::size_t>(a);
+    const auto sb = static_cast<std::size_t>(b);
+    if (scratch.classes[sa] != scratch.classes[sb]) {
+      return scratch.classes[sa] < scratch.classes[sb];
+    }
+    return worse(a, b);  // the heap's "worse" is "better" for a descending sort
+  });
+  const float* reg = regression.data();
+  for (std::size_t i = 0; i < used; ++i) {
+    const auto slot = static_cast<std::size_t>(order[i]);
+    const std::int32_t pixel = scratch.pixels[slot];
+    const std::span<const float, kRegressionChannels> v(
+        reg + static_cast<std::ptrdiff_t>(pixel) * kRegressionChannels, kRegressionChannels);
+    scratch.boxes[i] = decode_box(config, pixel / static_cast<std::int32_t>(w),
+                                  pixel % static_cast<std::int32_t>(w), v);
+    scratch.scores[i] = sigmoid(scratch.logits[slot]);
+  }
+
+  // Suppress within each class's run; `keep` collects indices into the ordered arrays.
+  const Decode& d = config.decode;
+  const auto post = static_cast<std::size_t>(d.post_max);
+  std::size_t kept = 0;
+  for (std::size_t begin = 0; begin < used;) {
+    const std::int32_t cls = scratch.classes[static_cast<std::size_t>(order[begin])];
+    std::size_t end = begin;
+    while (end < used && scratch.classes[static_cast<std::size_t>(order[end])] == cls) {
+      ++end;
+    }
+    const std::size_t n = end - begin;
+    const std::span<const geometry::Box> boxes(scratch.boxes.data() + begin, n);
+    const std::span<const float> scores(scratch.scores.data() + begin, n);
+    const geometry::NmsScratch nms_scratch{scratch.nms_order.first(n), scratch.footprints};
+    const std::span<std::int32_t> keep = scratch.keep.subspan(kept);
+    const geometry::NmsResult nms =
+        d.nms == NmsKind::rotated
+            ? geometry::nms_bev(boxes, scores, d.nms_iou, {n, post}, nms_scratch, keep)
+            : geometry::nms_circle(boxes, scores, d.circle_radius[static_cast<std::size_t>(cls)],
+                                   {n, post}, nms_scratch, keep);
+    if (nms.status != geometry::Status::ok) {
+      result.status = nn::Status::invalid_argument;
+      return result;
+    }
+    for (std::size_t j = 0; j < nms.kept; ++j) {
+      keep[j] += static_cast<std::int32_t>(begin);
+    }
+    kept += nms.kept;
+    begin = end;
+  }
+
+  // The best post_max over all classes.
+  std::span<std::int32_t> keep = scratch.keep.first(kept);
+  std::sort(keep.begin(), keep.end(), [&](std::int32_t a, std::int32_t b) {
+    const float sa = scratch.scores[static_cast<std::size_t>(a)];
+    const float sb = scratch.scores[static_cast<std::size_t>(b)];
+    return sa != sb ? sa > sb : a < b;
+  });
+  const std::size_t count = std::min({kept, post, out.size()});
+  for (std::size_t i = 0; i < count; ++i) {
+    const auto j = static_cast<std::size_t>(keep[i]);
+    out[i] = {scratch.boxes[j], scratch.classes[static_cast<std::size_t>(order[j])],
+              scratch.scores[j]};
+  }
+  result.count = count;
+  return result;
+}
+
+}  // namespace mixsup::detectors

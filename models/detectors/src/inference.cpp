@@ -1,0 +1,137 @@
+#include "mixsup/detectors/inference.hpp"
+
+#include <stdexcept>
+#include <utility>
+
+#include "mixsup/detectors/architecture.hpp"
+
+namespace mixsup::detectors {
+namespace {
+
+nn::GraphCapacity capacity_of(const Config& config) {
+  nn::GraphCapacity c;
+  c.points = config.capacity.max_points;
+  c.pillars = config.capacity.max_pillars;
+  c.batch = 1;
+  return c;
+}
+
+std::size_t output_index(const nn::Graph& graph, std::string_view name) {
+  const std::vector<int> outputs = graph.outputs();
+  const int id = graph.find(name);
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    if (outputs[i] == id) {
+      return i;
+    }
+  }
+  throw std::invalid_argument("centerpoint-pillar graph has no output \"" + std::string(name) +
+                              "\"");
+}
+
+}  // namespace
+
+Inference::Inference(const Config& config, nn::Graph graph)
+    : config_(config), graph_(std::move(graph), capacity_of(config)) {
+  heatmap_index_ = output_index(graph_.graph(), kHeatmapOutput);
+  regression_index_ = output_index(graph_.graph(), kRegressionOutput);
+}
+
+nn::Status Inference::bind(const std::function<std::span<const float>(std::string_view)>& lookup,
+                           std::string* problem) {
+  return graph_.bind(lookup, problem);
+}
+
+PillarBufferSizes Inference::pillar_sizes() const noexcept {
+  return pillar_buffer_sizes(config_);
+}
+std::size_t Inference::graph_workspace_floats() const noexcept {
+  return graph_.plan().total_floats();
+}
+DecodeScratchSizes Inference::decode_sizes() const noexcept {
+  return decode_scratch_sizes(config_);
+}
+
+PillarStats Inference::preprocess(std::span<const geometry::Point> points,
+                                  const InferenceBuffers& buffers) noexcept {
+  return pillarize(config_, points, buffers.pillars);
+}
+
+nn::Status Inference::network(const PillarStats& pillars,
+                              const InferenceBuffers& buffers) noexcept {
+  nn::ConstTensor features;
+  const auto rows = static_cast<std::size_t>(pillars.points_kept);
+  const nn::Status s =
+      nn::make_view(std::span<const float>(buffers.pillars.features.data(), rows * kPointFeatures),
+                    nn::Shape::matrix(pillars.points_kept, kPointFeatures), features);
+  if (s != nn::Status::ok) {
+    return s;
+  }
+  const nn::ConstTensor inputs[] = {features};
+  const nn::GraphInputs in{
+      .tensors = inputs,
+      .pillar_of_point =
+          std::span<const std::int32_t>(buffers.pillars.pillar_of_point.data(), rows),
+      .coords = std::span<const nn::BevCoord>(buffers.pillars.coords.data(),
+                                              static_cast<std::size_t>(pillars.pillars)),
+      .pillars = pillars.pillars,
+  };
+  return graph_.run(in, buffers.graph_workspace);
+}
+
+nn::ConstTensor Inference::heatmap() const noexcept {
+  const auto out = graph_.outputs();
+  return out.size() > heatmap_index_ ? out[heatmap_index_] : nn::ConstTensor{};
+}
+nn::ConstTensor Inference::regression() const noexcept {
+  const auto out = graph_.outputs();
+  return out.size() > regression_index_ ? out[regression_index_] : nn::ConstTensor{};
+}
+
+DecodeResult Inference::postprocess(const InferenceBuffers& buffers) noexcept {
+  return decode(config_, heatmap(), regression(), buffers.decode, buffers.detections);
+}
+
+InferenceResult Inference::run(std::span<const geometry::Point> points,
+                               const InferenceBuffers& buffers) noexcept {
+  InferenceResult r;
+  r.pillars = preprocess(points, buffers);
+  r.status = network(r.pillars, buffers);
+  if (r.status != nn::Status::ok) {
+    r.failed_node = failed_node();
+    return r;
+  }
+  r.decode = postprocess(buffers);
+  r.status = r.decode.status;
+  r.detections = std::span<const Detection>(buffers.detections.data(), r.decode.count);
+  return r;
+}
+
+InferenceStorage::InferenceStorage(const Inference& inference)
+    : features_(inference.pillar_sizes().features),
+      pillar_of_point_(inference.pillar_sizes().pillar_of_point),
+      coords_(inference.pillar_sizes().coords),
+      cells_(inference.pillar_sizes().cell_to_pillar, -1),
+      sums_(inference.pillar_sizes().pillar_sums),
+      workspace_(inference.graph_workspace_floats()),
+      detections_(static_cast<std::size_t>(inference.config().decode.post_max)) {
+  const std::size_t n = inference.decode_sizes().candidates;
+  for (auto* v : {&classes_, &pixels_, &order_, &nms_order_, &keep_}) {
+    v->resize(n);
+  }
+  logits_.resize(n);
+  scores_.resize(n);
+  boxes_.resize(n);
+  footprints_.resize(n);
+}
+
+InferenceBuffers InferenceStorage::buffers() noexcept {
+  return {
+      .pillars = {features_.span(), pillar_of_point_, coords_, cells_, sums_},
+      .graph_workspace = workspace_.span(),
+      .decode = {logits_, classes_, pixels_, order_, boxes_, scores_, nms_order_, keep_,
+                 footprints_},
+      .detections = detections_,
+  };
+}
+
+}  // namespace mixsup::detectors

@@ -1,0 +1,121 @@
+// mixsup train: trains the centerpoint-pillar detector on a data set and a label set with
+// MixSup's assignment (box labels and cluster labels; all boxes is full supervision). Writes
+// RUN/model_config.json, RUN/checkpoint.bin (periodically; a rerun of the same command
+// resumes from it), RUN/train_log.tsv and, at the end, RUN/weights.mixsupw.
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "mixsup/labels/label_set_file.hpp"
+#include "mixsup/model/config_json.hpp"
+#include "mixsup/train/loop/train_loop.hpp"
+#include "mixsup/train/loop/training_data.hpp"
+
+#include "commands.hpp"
+#include "model_config_file.hpp"
+#include "progress.hpp"
+
+namespace mixsup::cli {
+namespace {
+
+struct TrainArgs {
+  std::string data;
+  std::string labels;
+  std::string out;
+  std::string config;
+  train::TrainOptions options;
+  bool no_augment = false;
+  bool no_copy_paste = false;
+  std::int64_t stop_after = 0;
+};
+
+std::string clock_text(double s) {
+  char buf[32];
+  const auto t = static_cast<long>(s + 0.5);
+  std::snprintf(buf, sizeof buf, "%ldh%02ldm%02lds", t / 3600, t / 60 % 60, t % 60);
+  return buf;
+}
+
+void run_train(TrainArgs& a) {
+  train::TrainOptions& o = a.options;
+  if (!a.config.empty()) {
+    o.model = read_model_config(a.config);
+  }
+  o.out_dir = a.out;
+  o.augmentation = !a.no_augment;
+  o.augment.copy_paste = !a.no_copy_paste;
+  if (a.stop_after > 0) {
+    o.stop_after_steps = a.stop_after;
+  }
+  const labels::LabelSet set = labels::read_label_set(a.labels);
+  std::fprintf(stderr, "train: loading %zu frames of %s\n", set.frames.size(), a.data.c_str());
+  Progress load("load", set.frames.size());
+  const train::TrainingData data = train::load_training_data(
+      a.data, set, [&](std::size_t done, std::size_t) { load.update(done); });
+  load.finish();
+  std::fprintf(stderr, "train: %zu box labels, %zu cluster labels, %zu in the paste database\n",
+               data.box_labels, data.cluster_labels, data.database.size());
+  std::filesystem::create_directories(o.out_dir);
+  write_model_config(o.out_dir / "model_config.json", o.model);
+
+  const train::TrainResult r = train::train_detector(o, data, [](const train::StepReport& s) {
+    std::fprintf(stderr,
+                 "train: epoch %d step %lld/%lld loss %.4f (heatmap %.4f, regression %.4f) "
+                 "lr %.2e %.1f samples/s ETA %s\n",
+                 s.epoch + 1, static_cast<long long>(s.step), static_cast<long long>(s.total_steps),
+                 s.loss, s.heatmap, s.regression, s.lr, s.samples_per_s,
+                 clock_text(s.eta_s).c_str());
+  });
+  if (r.finished) {
+    std::printf("trained %lld steps%s, final loss %.4f; wrote %s\n",
+                static_cast<long long>(r.steps), r.resumed ? " (resumed)" : "", r.last_loss,
+                r.weights.string().c_str());
+  } else {
+    std::printf("stopped after step %lld; rerun the same command to resume from %s\n",
+                static_cast<long long>(r.steps), r.checkpoint.string().c_str());
+  }
+}
+
+}  // namespace
+
+void add_train(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "train", "Train the centerpoint-pillar detector with MixSup assignment (resumable)");
+  auto a = std::make_shared<TrainArgs>();
+  train::TrainOptions& o = a->options;
+  cmd->add_option("--data", a->data, "Training data set folder (KITTI layout)")->required();
+  cmd->add_option("--labels", a->labels, "Label set JSON (mixsup labels) of that data set")
+      ->required();
+  cmd->add_option("--out", a->out, "Run folder: checkpoint, log, weights")->required();
+  cmd->add_option("--config", a->config,
+                  "Model config JSON (fields as in model_config.json; missing ones default)");
+  cmd->add_option("--epochs", o.epochs, "Passes over the training frames")->capture_default_str();
+  cmd->add_option("--batch", o.batch_size, "Frames per step")->capture_default_str();
+  cmd->add_option("--replicas", o.replicas,
+                  "Data-parallel parts of a batch (the numbers depend on it)")
+      ->capture_default_str();
+  cmd->add_option("--threads", o.threads, "Threads (the numbers do not depend on it)")
+      ->capture_default_str();
+  cmd->add_option("--lr", o.max_lr, "Peak learning rate of the one-cycle schedule")
+      ->capture_default_str();
+  cmd->add_option("--weight-decay", o.weight_decay, "AdamW decoupled weight decay")
+      ->capture_default_str();
+  cmd->add_option("--seed", o.seed, "Seed of initialisation, order and augmentation")
+      ->capture_default_str();
+  cmd->add_option("--checkpoint-every", o.checkpoint_every, "Steps between checkpoints")
+      ->capture_default_str();
+  cmd->add_option("--log-every", o.log_every, "Steps between progress lines")
+      ->capture_default_str();
+  cmd->add_option("--stop-after", a->stop_after,
+                  "Stop after this many steps of this invocation (resume later)");
+  cmd->add_flag("--no-augment", a->no_augment, "No augmentation at all");
+  cmd->add_flag("--no-copy-paste", a->no_copy_paste, "Global augmentation only");
+  cmd->callback([a] { run_train(*a); });
+}
+
+}  // namespace mixsup::cli

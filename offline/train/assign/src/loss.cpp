@@ -1,0 +1,144 @@
+#include "mixsup/train/assign/loss.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "mixsup/train/assign/error.hpp"
+
+namespace mixsup::train {
+namespace {
+
+// log(1 + e^z) without overflow or loss of precision for large |z|.
+double softplus(double z) noexcept {
+  return std::max(z, 0.0) + std::log1p(std::exp(-std::fabs(z)));
+}
+
+double sigmoid(double x) noexcept {
+  if (x >= 0.0) {
+    return 1.0 / (1.0 + std::exp(-x));
+  }
+  const double e = std::exp(x);
+  return e / (1.0 + e);
+}
+
+// std::pow is slow, and the focal loss runs over every pixel and class: the default exponents
+// (2 and 4) take the multiplication path.
+double power(double x, double e) noexcept {
+  if (e == 2.0) {
+    return x * x;
+  }
+  if (e == 4.0) {
+    const double x2 = x * x;
+    return x2 * x2;
+  }
+  return std::pow(x, e);
+}
+
+constexpr double kClampLo = 1e-4;
+constexpr double kClampHi = 1.0 - 1e-4;
+
+void check_size(std::size_t got, std::size_t want, const char* what) {
+  if (got != want) {
+    throw AssignError(std::string(what) + " holds " + std::to_string(got) + " values, expected " +
+                      std::to_string(want));
+  }
+}
+
+}  // namespace
+
+double focal_loss(std::span<const float> logits, std::span<const float> target, double normaliser,
+                  const FocalLossConfig& config, std::span<float> grad) {
+  check_size(target.size(), logits.size(), "focal_loss: target");
+  if (!grad.empty()) {
+    check_size(grad.size(), logits.size(), "focal_loss: grad");
+  }
+  const double a = config.alpha;
+  const double b = config.beta;
+  const double inv_n = 1.0 / std::max(1.0, normaliser);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < logits.size(); ++i) {
+    const double x = logits[i];
+    const double gt = target[i];
+    double p = sigmoid(x);
+    double q = sigmoid(-x);  // 1 - p, without cancellation near p = 1
+    double log_p = -softplus(-x);
+    double log_q = -softplus(x);
+    bool clamped = false;
+    if (config.clamp && (p < kClampLo || p > kClampHi)) {
+      p = std::clamp(p, kClampLo, kClampHi);
+      q = 1.0 - p;
+      log_p = std::log(p);
+      log_q = std::log(q);
+      clamped = true;  // torch.clamp passes no gradient outside its range
+    }
+    double loss = 0.0;
+    double d = 0.0;  // d loss / d x (before 1 / N)
+    if (gt >= 1.0) {
+      const double qa = power(q, a);
+      loss = -qa * log_p;
+      d = qa * (a * p * log_p - q);
+    } else {
+      const double w = power(1.0 - gt, b);
+      const double pa = power(p, a);
+      loss = -w * pa * log_q;
+      d = w * pa * (p - a * q * log_q);
+    }
+    sum += loss;
+    if (!grad.empty()) {
+      grad[i] = clamped ? 0.0F : static_cast<float>(d * inv_n);
+    }
+  }
+  return sum * inv_n;
+}
+
+double l1_loss(std::span<const float> regression, std::span<const RegressionEntry> entries,
+               double normaliser, const RegressionLossConfig& config, std::span<float> grad) {
+  if (regression.size() % kNumRegressionChannels != 0) {
+    throw AssignError("l1_loss: regression map of " + std::to_string(regression.size()) +
+                      " values is not a multiple of " + std::to_string(kNumRegressionChannels));
+  }
+  if (!grad.empty()) {
+    check_size(grad.size(), regression.size(), "l1_loss: grad");
+    std::fill(grad.begin(), grad.end(), 0.0F);
+  }
+  const std::size_t pixels = regression.size() / kNumRegressionChannels;
+  const double inv_n = 1.0 / std::max(1.0, normaliser);
+  double sum = 0.0;
+  for (const RegressionEntry& e : entries) {
+    if (e.pixel >= pixels) {
+      throw AssignError("l1_loss: entry at pixel " + std::to_string(e.pixel) + " of a map of " +
+                        std::to_string(pixels));
+    }
+    const std::size_t base = static_cast<std::size_t>(e.pixel) * kNumRegressionChannels;
+    for (std::size_t c = 0; c < kNumRegressionChannels; ++c) {
+      const double diff = static_cast<double>(regression[base + c]) - e.target[c];
+      const double w = config.weights[c];
+      sum += w * std::fabs(diff);
+      if (!grad.empty()) {
+        const double s = diff > 0.0 ? 1.0 : (diff < 0.0 ? -1.0 : 0.0);
+        grad[base + c] += static_cast<float>(w * s * inv_n);
+      }
+    }
+  }
+  return sum * inv_n;
+}
+
+CenterLoss center_loss(std::span<const float> heatmap_logits, std::span<const float> regression,
+                       const Targets& targets, const CenterLossConfig& config,
+                       std::span<float> grad_heatmap, std::span<float> grad_regression) {
+  check_size(regression.size(), targets.regression.size(), "center_loss: regression");
+  CenterLoss out;
+  out.heatmap = focal_loss(heatmap_logits, targets.heatmap, static_cast<double>(targets.num_peaks),
+                           config.focal, grad_heatmap);
+  out.regression = l1_loss(regression, targets.entries, static_cast<double>(targets.num_box_labels),
+                           config.regression, grad_regression);
+  const auto w = static_cast<float>(config.regression_weight);
+  for (float& v : grad_regression) {
+    v *= w;
+  }
+  out.total = out.heatmap + config.regression_weight * out.regression;
+  return out;
+}
+
+}  // namespace mixsup::train

@@ -1,0 +1,72 @@
+#pragma once
+// The detector training loop: seeded epochs over the training data, batches prepared on 2
+// threads, MixSup assignment and losses, GraphTrainer steps (2 replicas), a progress line,
+// periodic checkpoints that resume exactly, and the frozen weights at the end.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "mixsup/detectors/config.hpp"
+#include "mixsup/train/assign/assign.hpp"
+#include "mixsup/train/assign/augment.hpp"
+#include "mixsup/train/assign/loss.hpp"
+#include "mixsup/train/loop/training_data.hpp"
+
+namespace mixsup::train {
+
+struct TrainOptions {
+  detectors::Config model{};
+  AugmentConfig augment{};
+  bool augmentation = true;
+  std::array<std::int32_t, 3> min_radius = {3, 2, 2};  // cluster / floor radius per class
+  CenterLossConfig loss{};
+  int epochs = 20;
+  int batch_size = 4;  // samples per step, split evenly over the replicas
+  int replicas = 2;
+  int threads = 2;
+  double max_lr = 3e-3;
+  double weight_decay = 0.01;
+  double max_grad_norm = 35.0;
+  std::uint64_t seed = 1;
+  std::filesystem::path out_dir;                 // checkpoint.bin, weights.mixsupw, train_log.tsv
+  int checkpoint_every = 200;                    // steps; also at the end of every epoch
+  int log_every = 10;                            // steps between progress lines
+  std::optional<std::int64_t> stop_after_steps;  // stop early (tests; a resumed run goes on)
+};
+
+struct StepReport {
+  int epoch = 0;
+  std::int64_t step = 0;
+  std::int64_t total_steps = 0;
+  double loss = 0.0;
+  double heatmap = 0.0;
+  double regression = 0.0;
+  double lr = 0.0;
+  double samples_per_s = 0.0;
+  double eta_s = 0.0;
+};
+
+using StepCallback = std::function<void(const StepReport&)>;
+
+struct TrainResult {
+  std::int64_t steps = 0;
+  bool finished = false;  // false when stop_after_steps cut the run
+  bool resumed = false;
+  double last_loss = 0.0;
+  std::filesystem::path weights;     // written when finished
+  std::filesystem::path checkpoint;  // the last one written
+};
+
+// Resumes from out_dir/checkpoint.bin when it exists and belongs to the same options
+// (otherwise refuses with TrainError rather than mixing two runs).
+TrainResult train_detector(const TrainOptions& options, const TrainingData& data,
+                           const StepCallback& on_step = {});
+
+// The options as JSON (stored in checkpoints to refuse resuming a different run) and the
+// mixsup train config file format.
+[[nodiscard]] std::string options_fingerprint(const TrainOptions& options);
+
+}  // namespace mixsup::train

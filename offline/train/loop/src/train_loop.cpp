@@ -1,0 +1,297 @@
+#include "mixsup/train/loop/train_loop.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "mixsup/detectors/architecture.hpp"
+#include "mixsup/model/config_json.hpp"
+#include "mixsup/train/error.hpp"
+#include "mixsup/train/graph_export.hpp"
+#include "mixsup/train/graph_trainer.hpp"
+#include "mixsup/train/loop/prepared_batch.hpp"
+
+namespace mixsup::train {
+namespace {
+
+using nlohmann::json;
+
+// SplitMix64 finaliser: independent seeds for (run, purpose, index).
+std::uint64_t mix(std::uint64_t seed, std::uint64_t a, std::uint64_t b) noexcept {
+  std::uint64_t z = seed ^ (a * 0x9E3779B97F4A7C15ULL) ^ (b + 0xBF58476D1CE4E5B9ULL + (a << 7));
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+constexpr std::uint64_t kEpochOrder = 1;
+constexpr std::uint64_t kSampleAugment = 2;
+constexpr float kOutputInitScale = 0.1F;
+
+std::vector<std::size_t> epoch_order(std::uint64_t seed, int epoch, std::size_t n) {
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    order[i] = i;
+  }
+  labels::Rng rng(mix(seed, kEpochOrder, static_cast<std::uint64_t>(epoch)));
+  for (std::size_t i = n; i > 1; --i) {  // Fisher-Yates
+    std::swap(order[i - 1], order[labels::uniform_index(rng, i)]);
+  }
+  return order;
+}
+
+void check(const TrainOptions& o, const TrainingData& data) {
+  if (const std::string_view p = detectors::validate(o.model); !p.empty()) {
+    throw TrainError("train: model config: " + std::string(p));
+  }
+  if (o.epochs < 1 || o.batch_size < 1 || o.replicas < 1 || o.threads < 1) {
+    throw TrainError("train: epochs, batch_size, replicas and threads must be >= 1");
+  }
+  if (o.batch_size % o.replicas != 0) {
+    throw TrainError("train: batch_size (" + std::to_string(o.batch_size) +
+                     ") must be a multiple of replicas (" + std::to_string(o.replicas) + ")");
+  }
+  if (data.samples.size() < static_cast<std::size_t>(o.batch_size)) {
+    throw TrainError("train: " + std::to_string(data.samples.size()) +
+                     " training frames, fewer than one batch of " + std::to_string(o.batch_size));
+  }
+  if (!(o.max_lr > 0.0) || o.weight_decay < 0.0 || o.max_grad_norm < 0.0) {
+    throw TrainError("train: max_lr must be > 0, weight_decay and max_grad_norm >= 0");
+  }
+  if (o.checkpoint_every < 1 || o.log_every < 1) {
+    throw TrainError("train: checkpoint_every and log_every must be >= 1");
+  }
+  if (o.out_dir.empty()) {
+    throw TrainError("train: no output folder");
+  }
+}
+
+}  // namespace
+
+std::string options_fingerprint(const TrainOptions& o) {
+  const GlobalAugmentConfig& g = o.augment.global;
+  const json j = {
+      {"model", json::parse(model::config_to_json(o.model))},
+      {"augmentation", o.augmentation},
+      {"copy_paste", o.augment.copy_paste},
+      {"paste_attempts", o.augment.paste.attempts},
+      {"flip", g.flip_probability},
+      {"rotation", g.max_rotation},
+      {"scale", {g.min_scale, g.max_scale}},
+      {"min_radius", o.min_radius},
+      {"focal", {o.loss.focal.alpha, o.loss.focal.beta, o.loss.focal.clamp}},
+      {"regression_weights", o.loss.regression.weights},
+      {"regression_weight", o.loss.regression_weight},
+      {"epochs", o.epochs},
+      {"batch_size", o.batch_size},
+      {"replicas", o.replicas},
+      {"max_lr", o.max_lr},
+      {"weight_decay", o.weight_decay},
+      {"max_grad_norm", o.max_grad_norm},
+      {"seed", o.seed},
+  };
+  return j.dump();
+}
+
+TrainResult train_detector(const TrainOptions& o, const TrainingData& data,
+                           const StepCallback& on_step) {
+  check(o, data);
+  const std::size_t n = data.samples.size();
+  const auto batch = static_cast<std::size_t>(o.batch_size);
+  const std::int64_t per_epoch = static_cast<std::int64_t>(n / batch);  // the rest is dropped
+  const std::int64_t total = per_epoch * o.epochs;
+
+  GraphTrainerConfig tc;
+  tc.replicas = o.replicas;
+  tc.threads = o.threads;
+  tc.seed = o.seed;
+  tc.adam.weight_decay = o.weight_decay;
+  tc.adam.decoupled = true;
+  if (total >= 2) {
+    tc.schedule.total_steps = total;
+  }
+  tc.schedule.max_lr = o.max_lr;
+  tc.max_grad_norm = o.max_grad_norm;
+  GraphTrainer trainer(detectors::build_graph(o.model), tc);
+  // Kaiming's gain suits layers followed by ReLU; the two output layers have none, and at full
+  // gain their logits spread so wide that the first steps only unlearn confident false peaks
+  // (an initial focal loss in the hundreds). A tenth of it starts near the 0.1 prior.
+  for (const std::string_view head : {detectors::kHeatmapOutput, detectors::kRegressionOutput}) {
+    for (float& w : trainer.param(std::string(head) + ".weight").value) {
+      w *= kOutputInitScale;
+    }
+  }
+
+  std::filesystem::create_directories(o.out_dir);
+  TrainResult result;
+  result.checkpoint = o.out_dir / "checkpoint.bin";
+  const std::string fingerprint = options_fingerprint(o);
+  std::int64_t step = 0;
+  if (std::filesystem::exists(result.checkpoint)) {
+    const json extra = json::parse(trainer.load_checkpoint(result.checkpoint));
+    if (extra.value("fingerprint", std::string()) != fingerprint) {
+      throw TrainError("train: " + result.checkpoint.string() +
+                       " belongs to a run with other options; use another --out or delete it");
+    }
+    step = extra.at("step").get<std::int64_t>();
+    result.resumed = true;
+  }
+
+  AssignConfig assign_config;
+  assign_config.geometry = head_geometry(o.model);
+  assign_config.min_radius = o.min_radius;
+  validate(assign_config);
+  const AugmentConfig* augment = o.augmentation ? &o.augment : nullptr;
+  const int threads = std::max(1, o.threads);
+  std::vector<PrepareScratch> scratch;
+  for (int t = 0; t < threads; ++t) {
+    scratch.emplace_back(o.model);
+  }
+  std::vector<PreparedSample> prepared(batch);
+  std::vector<ReplicaInputs> replica_inputs(static_cast<std::size_t>(o.replicas));
+  std::vector<nn::GraphInputs> inputs(static_cast<std::size_t>(o.replicas));
+  const std::size_t per_replica = batch / static_cast<std::size_t>(o.replicas);
+  std::vector<double> hm_loss(static_cast<std::size_t>(o.replicas));
+  std::vector<double> reg_loss(static_cast<std::size_t>(o.replicas));
+  const std::size_t hm_size = assign_config.geometry.pixels() * kNumHeatmapChannels;
+  const std::size_t reg_size = assign_config.geometry.pixels() * kNumRegressionChannels;
+
+  std::ofstream log(o.out_dir / "train_log.tsv", std::ios::app);
+  if (!result.resumed) {
+    log << "step\tepoch\tloss\theatmap\tregression\tlr\n";
+  }
+  std::vector<std::size_t> order;
+  int order_epoch = -1;
+  const auto started = std::chrono::steady_clock::now();
+  std::int64_t done_here = 0;
+  double last = 0.0;
+  while (step < total) {
+    const int epoch = static_cast<int>(step / per_epoch);
+    if (epoch != order_epoch) {
+      order = epoch_order(o.seed, epoch, n);
+      order_epoch = epoch;
+    }
+    const auto first = static_cast<std::size_t>(step % per_epoch) * batch;
+
+    // Prepare the batch: sample k on thread k % threads, each with its own seed.
+    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
+    const auto work = [&](int t) {
+      try {
+        for (std::size_t k = static_cast<std::size_t>(t); k < batch;
+             k += static_cast<std::size_t>(threads)) {
+          const std::size_t index = order[first + k];
+          const std::uint64_t seed =
+              mix(o.seed, kSampleAugment, static_cast<std::uint64_t>(epoch) << 32 | index);
+          prepare_sample(o.model, assign_config, augment, &data.database, seed, data.samples[index],
+                         scratch[static_cast<std::size_t>(t)], prepared[k]);
+        }
+      } catch (...) {
+        errors[static_cast<std::size_t>(t)] = std::current_exception();
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) {
+      pool.emplace_back(work, t);
+    }
+    work(0);
+    for (std::thread& th : pool) {
+      th.join();
+    }
+    for (const std::exception_ptr& e : errors) {
+      if (e) {
+        std::rethrow_exception(e);
+      }
+    }
+
+    double peaks = 0.0;
+    double boxes = 0.0;
+    for (const PreparedSample& p : prepared) {
+      peaks += static_cast<double>(p.targets.num_peaks);
+      boxes += static_cast<double>(p.targets.num_box_labels);
+    }
+    peaks = std::max(1.0, peaks);
+    boxes = std::max(1.0, boxes);
+    for (std::size_t r = 0; r < replica_inputs.size(); ++r) {
+      std::vector<const PreparedSample*> mine;
+      for (std::size_t k = 0; k < per_replica; ++k) {
+        mine.push_back(&prepared[r * per_replica + k]);
+      }
+      replica_inputs[r].build(mine);
+      inputs[r] = replica_inputs[r].inputs();
+    }
+
+    // Each sample's loss is normalised by the whole batch's peaks and box labels (CenterPoint's
+    // batch normalisers), so the replica sum is the batch loss.
+    const ReplicaLoss loss = [&](int replica, std::span<const nn::ConstTensor> outputs,
+                                 std::span<const nn::Tensor> grads) {
+      const auto r = static_cast<std::size_t>(replica);
+      double hm = 0.0;
+      double reg = 0.0;
+      for (std::size_t k = 0; k < per_replica; ++k) {
+        const Targets& t = prepared[r * per_replica + k].targets;
+        const std::span<const float> logits = outputs[0].span().subspan(k * hm_size, hm_size);
+        const std::span<const float> regression = outputs[1].span().subspan(k * reg_size, reg_size);
+        const std::span<float> g_hm = grads[0].span().subspan(k * hm_size, hm_size);
+        const std::span<float> g_reg = grads[1].span().subspan(k * reg_size, reg_size);
+        hm += focal_loss(logits, t.heatmap, peaks, o.loss.focal, g_hm);
+        reg += l1_loss(regression, t.entries, boxes, o.loss.regression, g_reg);
+        for (float& g : g_reg) {
+          g *= static_cast<float>(o.loss.regression_weight);
+        }
+      }
+      hm_loss[r] = hm;
+      reg_loss[r] = reg;
+      return hm + o.loss.regression_weight * reg;
+    };
+    const double lr = trainer.learning_rate(trainer.steps_done());
+    last = trainer.step(inputs, loss);
+    ++step;
+    ++done_here;
+
+    double hm = 0.0;
+    double reg = 0.0;
+    for (std::size_t r = 0; r < hm_loss.size(); ++r) {
+      hm += hm_loss[r];
+      reg += reg_loss[r];
+    }
+    log << step << '\t' << epoch << '\t' << last << '\t' << hm << '\t' << reg << '\t' << lr << '\n';
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    if (on_step && (step % o.log_every == 0 || step == total)) {
+      const double per_step = elapsed / static_cast<double>(done_here);
+      on_step({.epoch = epoch,
+               .step = step,
+               .total_steps = total,
+               .loss = last,
+               .heatmap = hm,
+               .regression = reg,
+               .lr = lr,
+               .samples_per_s = static_cast<double>(done_here * o.batch_size) / elapsed,
+               .eta_s = per_step * static_cast<double>(total - step)});
+    }
+    const bool epoch_end = step % per_epoch == 0;
+    const bool stopping = o.stop_after_steps.has_value() && done_here >= *o.stop_after_steps;
+    if (step % o.checkpoint_every == 0 || epoch_end || stopping || step == total) {
+      log.flush();
+      trainer.save_checkpoint(result.checkpoint,
+                              json{{"fingerprint", fingerprint}, {"step", step}}.dump());
+    }
+    if (stopping && step < total) {
+      break;
+    }
+  }
+  result.steps = step;
+  result.last_loss = last;
+  result.finished = step == total;
+  if (result.finished) {
+    result.weights = o.out_dir / "weights.mixsupw";
+    export_frozen(trainer, result.weights, detectors::kCenterPointPillar,
+                  model::config_to_json(o.model));
+  }
+  return result;
+}
+
+}  // namespace mixsup::train

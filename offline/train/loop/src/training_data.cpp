@@ -1,0 +1,96 @@
+#include "mixsup/train/loop/training_data.hpp"
+
+#include <algorithm>
+#include <exception>
+#include <thread>
+
+#include "mixsup/kitti/dataset.hpp"
+#include "mixsup/train/error.hpp"
+
+namespace mixsup::train {
+namespace {
+
+constexpr std::size_t kChunk = 64;  // frames in memory at once (~120k points each)
+
+// The database entries of frames [begin, begin + frames.size()) of set.
+void add_to_database(std::span<const io::Frame> frames, const labels::LabelSet& set,
+                     std::size_t begin, GtDatabase& database) {
+  labels::LabelSet chunk;
+  chunk.dataset = set.dataset;
+  chunk.config = set.config;
+  chunk.frames.assign(set.frames.begin() + static_cast<std::ptrdiff_t>(begin),
+                      set.frames.begin() + static_cast<std::ptrdiff_t>(begin + frames.size()));
+  const GtDatabase part = GtDatabase::build(frames, chunk);
+  for (int c = 0; c < io::kNumObjectClasses; ++c) {
+    for (const DatabaseEntry& e : part.entries(static_cast<io::ObjectClass>(c))) {
+      DatabaseEntry copy = e;
+      copy.frame_index += static_cast<std::uint32_t>(begin);
+      database.add(std::move(copy));
+    }
+  }
+}
+
+void count_labels(TrainingData& data) {
+  for (const Sample& s : data.samples) {
+    data.box_labels += s.boxes.size();
+    data.cluster_labels += s.clusters.size();
+  }
+}
+
+}  // namespace
+
+TrainingData make_training_data(std::span<const io::Frame> frames, const labels::LabelSet& set) {
+  labels::check_fits(frames, set);
+  TrainingData data;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    data.samples.push_back(make_sample(frames[i], set.frames[i]));
+  }
+  add_to_database(frames, set, 0, data.database);
+  count_labels(data);
+  return data;
+}
+
+TrainingData load_training_data(const std::filesystem::path& dataset, const labels::LabelSet& set,
+                                const LoadProgress& progress, int threads) {
+  TrainingData data;
+  const std::size_t n = set.frames.size();
+  data.samples.resize(n);
+  threads = std::max(1, threads);
+  for (std::size_t begin = 0; begin < n; begin += kChunk) {
+    const std::size_t end = std::min(n, begin + kChunk);
+    std::vector<io::Frame> frames(end - begin);
+    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
+    const auto work = [&](int t) {
+      try {
+        for (std::size_t i = begin + static_cast<std::size_t>(t); i < end;
+             i += static_cast<std::size_t>(threads)) {
+          frames[i - begin] = kitti::read_frame(dataset, set.frames[i].frame_id);
+          data.samples[i] = make_sample(frames[i - begin], set.frames[i]);
+        }
+      } catch (...) {
+        errors[static_cast<std::size_t>(t)] = std::current_exception();
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) {
+      pool.emplace_back(work, t);
+    }
+    work(0);
+    for (std::thread& th : pool) {
+      th.join();
+    }
+    for (const std::exception_ptr& e : errors) {
+      if (e) {
+        std::rethrow_exception(e);
+      }
+    }
+    add_to_database(frames, set, begin, data.database);
+    if (progress) {
+      progress(end, n);
+    }
+  }
+  count_labels(data);
+  return data;
+}
+
+}  // namespace mixsup::train

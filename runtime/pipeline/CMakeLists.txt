@@ -1,0 +1,19 @@
+# The pipeline (issue 6, section 3): one frozen model, one arena, the frame and detection pools
+# and a worker; and mixsup-runtime, the program that prints the plan and benchmarks a data set.
+if(NOT TARGET Threads::Threads)
+  find_package(Threads REQUIRED)
+endif()
+if(NOT TARGET CLI11::CLI11)
+  find_package(CLI11 REQUIRED)
+endif()
+
+mixsup_library(mixsup_runtime_pipeline ROOM runtime
+  SOURCES
+    src/pipeline.cpp
+  DEPS mixsup::runtime_memory mixsup::runtime_stats mixsup::runtime_concurrency
+       mixsup::detectors mixsup::model mixsup::nn Threads::Threads)
+add_library(mixsup::runtime_pipeline ALIAS mixsup_runtime_pipeline)
+
+mixsup_executable(mixsup-runtime ROOM runtime
+  SOURCES app/main.cpp
+  DEPS mixsup::runtime_pipeline mixsup::kitti CLI11::CLI11)

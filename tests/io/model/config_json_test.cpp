@@ -1,0 +1,75 @@
+#include "mixsup/model/config_json.hpp"
+
+#include <gtest/gtest.h>
+
+namespace mixsup::model {
+namespace {
+
+detectors::Config unusual() {
+  detectors::Config c;
+  c.grid = {.x_min = -12.8F,
+            .x_max = 12.8F,
+            .y_min = -6.4F,
+            .y_max = 6.4F,
+            .z_min = -2.5F,
+            .z_max = 0.5F,
+            .pillar = 0.2F};
+  c.capacity = {.max_points = 1234, .max_pillars = 567};
+  c.backbone.pfn_channels = 16;
+  c.backbone.channels = {8, 16, 24};
+  c.backbone.convs = {0, 1, 3};
+  c.backbone.up_channels = 12;
+  c.backbone.head_channels = 20;
+  c.decode = {.score_threshold = 0.3F,
+              .pre_max = 77,
+              .post_max = 33,
+              .nms = detectors::NmsKind::circle,
+              .nms_iou = 0.25F,
+              .circle_radius = {1.5F, 0.25F, 0.75F}};
+  return c;
+}
+
+bool same(const detectors::Config& a, const detectors::Config& b) {
+  return config_to_json(a) == config_to_json(b);
+}
+
+TEST(ConfigJson, RoundTripsEveryField) {
+  const detectors::Config c = unusual();
+  detectors::Config back;
+  ASSERT_EQ(config_from_json(config_to_json(c), back), "");
+  EXPECT_TRUE(same(c, back));
+  EXPECT_EQ(back.backbone.convs[2], 3);
+  EXPECT_EQ(back.decode.nms, detectors::NmsKind::circle);
+  EXPECT_FLOAT_EQ(back.grid.pillar, 0.2F);
+  EXPECT_FALSE(same(c, detectors::Config{}));
+}
+
+TEST(ConfigJson, MissingFieldsTakeTheDefaults) {
+  detectors::Config back = unusual();
+  ASSERT_EQ(config_from_json(R"({"decode": {"post_max": 50}})", back), "");
+  detectors::Config expected;
+  expected.decode.post_max = 50;
+  EXPECT_TRUE(same(back, expected));
+}
+
+TEST(ConfigJson, RefusesBadInputWithAMessageAndLeavesTheOutput) {
+  const auto refuses = [](const char* text, std::string_view words) {
+    detectors::Config out = unusual();
+    const std::string problem = config_from_json(text, out);
+    EXPECT_NE(problem.find(words), std::string::npos) << text << " -> " << problem;
+    EXPECT_TRUE(same(out, unusual()));
+  };
+  refuses("{", "not JSON");
+  refuses("[]", "expected an object");
+  refuses(R"({"grid": {"pilar": 0.2}})", "unknown field \"pilar\"");
+  refuses(R"({"extra": 1})", "unknown field \"extra\"");
+  refuses(R"({"grid": {"pillar": "big"}})", "grid.pillar: expected a number");
+  refuses(R"({"capacity": {"max_points": 1.5}})", "capacity.max_points: expected an integer");
+  refuses(R"({"capacity": {"max_points": 1e12}})", "expected an integer");
+  refuses(R"({"backbone": {"channels": [1, 2]}})", "backbone.channels: expected an array of 3");
+  refuses(R"({"decode": {"nms": "square"}})", "decode.nms");
+  refuses(R"({"grid": {"pillar": 0.3}})", "whole numbers");  // valid JSON, invalid config
+}
+
+}  // namespace
+}  // namespace mixsup::model

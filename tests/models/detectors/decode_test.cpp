@@ -1,0 +1,182 @@
+#include "mixsup/detectors/decode.hpp"
+
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "mixsup/nn/aligned_buffer.hpp"
+
+#include "small_config.hpp"
+
+namespace mixsup::detectors {
+namespace {
+
+constexpr float kBackground = -9.0F;
+
+float logit(float p) {
+  return std::log(p / (1.0F - p));
+}
+
+struct Maps {
+  explicit Maps(const Config& c)
+      : config(c),
+        h(c.head_height()),
+        w(c.head_width()),
+        heat(static_cast<std::size_t>(h * w * kNumClasses)),
+        reg(static_cast<std::size_t>(h * w * kRegressionChannels)) {
+    std::fill(heat.span().begin(), heat.span().end(), kBackground);
+    const std::size_t n = decode_scratch_sizes(c).candidates;
+    logits.resize(n);
+    classes.resize(n);
+    pixels.resize(n);
+    order.resize(n);
+    boxes.resize(n);
+    scores.resize(n);
+    nms_order.resize(n);
+    keep.resize(n);
+    footprints.resize(n);
+  }
+  // A peak with a box of the given size and yaw regressed at (row, col).
+  void peak(int row, int col, int cls, float p, float dx = 0.5F, float dy = 0.5F, float l = 4.0F,
+            float wd = 1.8F, float yaw = 0.0F) {
+    heat[static_cast<std::size_t>((row * w + col) * kNumClasses + cls)] = logit(p);
+    float* r = reg.data() + (row * w + col) * kRegressionChannels;
+    r[0] = dx;
+    r[1] = dy;
+    r[2] = -1.0F;
+    r[3] = std::log(l);
+    r[4] = std::log(wd);
+    r[5] = std::log(1.5F);
+    r[6] = std::sin(yaw);
+    r[7] = std::cos(yaw);
+  }
+  DecodeResult run() {
+    nn::ConstTensor ht;
+    nn::ConstTensor rt;
+    EXPECT_EQ(nn::make_view(std::as_const(heat).span(), {1, h, w, kNumClasses}, ht),
+              nn::Status::ok);
+    EXPECT_EQ(nn::make_view(std::as_const(reg).span(), {1, h, w, kRegressionChannels}, rt),
+              nn::Status::ok);
+    out.assign(static_cast<std::size_t>(config.decode.post_max), Detection{});
+    return decode(config, ht, rt,
+                  {logits, classes, pixels, order, boxes, scores, nms_order, keep, footprints},
+                  out);
+  }
+  Config config;
+  std::ptrdiff_t h;
+  std::ptrdiff_t w;
+  nn::AlignedBuffer heat;
+  nn::AlignedBuffer reg;
+  std::vector<float> logits;
+  std::vector<std::int32_t> classes, pixels, order, nms_order, keep;
+  std::vector<geometry::Box> boxes;
+  std::vector<float> scores;
+  std::vector<geometry::BevFootprint> footprints;
+  std::vector<Detection> out;
+};
+
+TEST(Decode, NothingAboveTheThresholdGivesNothing) {
+  Maps m(testing::small_config());
+  m.peak(3, 3, 0, 0.09F);  // below the 0.1 threshold
+  const DecodeResult r = m.run();
+  EXPECT_EQ(r.status, nn::Status::ok);
+  EXPECT_EQ(r.count, 0U);
+}
+
+TEST(Decode, APeakBecomesItsRegressedBox) {
+  Maps m(testing::small_config());
+  // Offsets beyond one cell: MixSup regresses to the true centre from the cluster-centre pixel.
+  m.peak(10, 4, 2, 0.8F, /*dx=*/1.75F, /*dy=*/-0.25F, 1.8F, 0.6F, /*yaw=*/2.5F);
+  const DecodeResult r = m.run();
+  ASSERT_EQ(r.count, 1U);
+  const Detection& d = m.out[0];
+  EXPECT_EQ(d.cls, 2);
+  EXPECT_NEAR(d.score, 0.8F, 1e-6);
+  EXPECT_NEAR(d.box.x, 0.0F + (4 + 1.75F) * 0.64F, 1e-5);
+  EXPECT_NEAR(d.box.y, -6.4F + (10 - 0.25F) * 0.64F, 1e-5);
+  EXPECT_NEAR(d.box.z, -1.0F, 1e-6);
+  EXPECT_NEAR(d.box.l, 1.8F, 1e-5);
+  EXPECT_NEAR(d.box.w, 0.6F, 1e-5);
+  EXPECT_NEAR(d.box.h, 1.5F, 1e-5);
+  EXPECT_NEAR(d.box.yaw, 2.5F, 1e-5);
+}
+
+TEST(Decode, OnlyLocalMaximaAreCandidates) {
+  Maps m(testing::small_config());
+  m.peak(5, 5, 0, 0.9F);
+  m.peak(5, 6, 0, 0.7F);  // a neighbour of a higher one: not a peak
+  m.peak(5, 6, 1, 0.7F);  // another class at the same pixel: its own peak
+  m.peak(12, 12, 0, 0.5F, 0.5F, 0.5F);
+  m.peak(12, 13, 0, 0.5F, 0.5F, 0.5F);  // a tie: the lower index wins
+  const DecodeResult r = m.run();
+  EXPECT_EQ(r.candidates, 3U);
+  ASSERT_EQ(r.count, 3U);
+  EXPECT_NEAR(m.out[0].score, 0.9F, 1e-6);
+  EXPECT_EQ(m.out[1].cls, 1);
+  EXPECT_NEAR(m.out[2].box.x, (12 + 0.5F) * 0.64F, 1e-5);
+}
+
+TEST(Decode, SuppressesOverlapsWithinAClassOnly) {
+  Maps m(testing::small_config());
+  // Two cars one cell apart (not neighbours on the map, overlapping as boxes), and a cyclist
+  // on top of the first car.
+  m.peak(8, 8, 0, 0.9F, 0.5F, 0.5F);
+  m.peak(8, 10, 0, 0.8F, -1.0F, 0.5F);
+  m.peak(8, 8, 2, 0.6F, 0.5F, 0.5F, 1.8F, 0.6F);
+  const DecodeResult r = m.run();
+  EXPECT_EQ(r.candidates, 3U);
+  ASSERT_EQ(r.count, 2U);
+  EXPECT_EQ(m.out[0].cls, 0);
+  EXPECT_NEAR(m.out[0].score, 0.9F, 1e-6);
+  EXPECT_EQ(m.out[1].cls, 2);
+}
+
+TEST(Decode, CircleNmsUsesTheClassRadius) {
+  Config c = testing::small_config();
+  c.decode.nms = NmsKind::circle;
+  c.decode.circle_radius = {2.0F, 0.5F, 0.5F};
+  Maps m(c);
+  m.peak(4, 4, 0, 0.9F);
+  m.peak(4, 6, 0, 0.8F);  // 1.28 m away: within the car radius
+  m.peak(14, 4, 1, 0.9F);
+  m.peak(14, 6, 1, 0.8F);  // 1.28 m away: beyond the pedestrian radius
+  const DecodeResult r = m.run();
+  EXPECT_EQ(r.count, 3U);
+}
+
+TEST(Decode, KeepsTheBestPreMaxAndPostMax) {
+  Maps m(testing::small_config());  // pre_max 8, post_max 4
+  for (int i = 0; i < 10; ++i) {    // far apart: nothing suppresses anything
+    m.peak(2 * (i % 5) + 1, 2 * (i / 5) * 4 + 1, 0, 0.2F + 0.05F * static_cast<float>(i), 0.5F,
+           0.5F, 0.5F, 0.5F);
+  }
+  const DecodeResult r = m.run();
+  EXPECT_EQ(r.candidates, 10U);
+  ASSERT_EQ(r.count, 4U);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_NEAR(m.out[i].score, 0.2F + 0.05F * static_cast<float>(9 - i), 1e-6);
+  }
+}
+
+TEST(Decode, RefusesWrongShapesAndShortScratch) {
+  Maps m(testing::small_config());
+  m.keep.pop_back();
+  EXPECT_EQ(m.run().status, nn::Status::scratch_too_small);
+  Config other = testing::small_config();
+  other.grid.x_max = 25.6F;
+  m.config = other;
+  EXPECT_EQ(m.run().status, nn::Status::shape_mismatch);
+}
+
+TEST(Decode, HugeLogSizesStayFinite) {
+  Maps m(testing::small_config());
+  m.peak(3, 3, 0, 0.9F, 0.5F, 0.5F, 1.0F, 1.0F);
+  m.reg[static_cast<std::size_t>((3 * m.w + 3) * kRegressionChannels + 3)] = 1e30F;
+  ASSERT_EQ(m.run().count, 1U);
+  EXPECT_TRUE(std::isfinite(m.out[0].box.l));
+}
+
+}  // namespace
+}  // namespace mixsup::detectors

@@ -1,0 +1,94 @@
+// Pre- and post-processing run on the runtime's hot path: neither may touch the heap.
+
+#include <cmath>
+#include <cstdlib>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "mixsup/detectors/decode.hpp"
+#include "mixsup/detectors/pillarize.hpp"
+#include "mixsup/nn/aligned_buffer.hpp"
+#include "mixsup/testing/alloc_counter.hpp"
+#include "mixsup/testing/heap_counting_test.hpp"
+
+namespace mixsup::detectors {
+namespace {
+
+using mixsup::testing::CountHeapCalls;
+using mixsup::testing::HeapCounts;
+using DetectorsAllocTest = mixsup::testing::HeapCountingTest;
+
+TEST_F(DetectorsAllocTest, CounterSeesHeapCalls) {
+  HeapCounts c;
+  {
+    CountHeapCalls scope;
+    void* m = std::malloc(32);
+    mixsup::testing::escape(m);
+    std::free(m);
+    c = scope.counts();
+  }
+  EXPECT_EQ(c.allocations, 1U);
+}
+
+TEST_F(DetectorsAllocTest, PillarizeAndDecodeAllocateNothing) {
+  const Config config;  // the default detector's grid and capacities
+  const PillarBufferSizes s = pillar_buffer_sizes(config);
+  std::vector<float> features(s.features);
+  std::vector<std::int32_t> pillar_of_point(s.pillar_of_point);
+  std::vector<nn::BevCoord> coords(s.coords);
+  std::vector<std::int32_t> cells(s.cell_to_pillar);
+  std::vector<float> sums(s.pillar_sums);
+  reset_cells(cells);
+  std::vector<geometry::Point> points;
+  for (int i = 0; i < 20000; ++i) {  // a spiral over the grid, some outside it
+    const float a = 0.01F * static_cast<float>(i);
+    points.push_back({30.0F + 0.0015F * static_cast<float>(i) * std::cos(a),
+                      0.0015F * static_cast<float>(i) * std::sin(a), -1.0F, 0.5F});
+  }
+
+  const std::ptrdiff_t h = config.head_height();
+  const std::ptrdiff_t w = config.head_width();
+  nn::AlignedBuffer heat(static_cast<std::size_t>(h * w * kNumClasses));
+  nn::AlignedBuffer reg(static_cast<std::size_t>(h * w * kRegressionChannels));
+  for (std::size_t i = 0; i < heat.size(); ++i) {  // a dense field of peaks, many above 0.1
+    heat[i] = std::sin(0.37F * static_cast<float>(i)) * 3.0F;
+  }
+  for (std::size_t i = 0; i < reg.size(); ++i) {
+    reg[i] = 0.3F * std::cos(0.11F * static_cast<float>(i));
+  }
+  nn::ConstTensor ht;
+  nn::ConstTensor rt;
+  ASSERT_EQ(nn::make_view(std::as_const(heat).span(), {1, h, w, kNumClasses}, ht), nn::Status::ok);
+  ASSERT_EQ(nn::make_view(std::as_const(reg).span(), {1, h, w, kRegressionChannels}, rt),
+            nn::Status::ok);
+  const std::size_t n = decode_scratch_sizes(config).candidates;
+  std::vector<float> logits(n), scores(n);
+  std::vector<std::int32_t> classes(n), pixels(n), order(n), nms_order(n), keep(n);
+  std::vector<geometry::Box> boxes(n);
+  std::vector<geometry::BevFootprint> footprints(n);
+  std::vector<Detection> out(static_cast<std::size_t>(config.decode.post_max));
+
+  HeapCounts counts;
+  PillarStats ps;
+  DecodeResult dr;
+  {
+    CountHeapCalls scope;
+    for (int rep = 0; rep < 3; ++rep) {
+      ps = pillarize(config, points, {features, pillar_of_point, coords, cells, sums});
+      dr =
+          decode(config, ht, rt,
+                 {logits, classes, pixels, order, boxes, scores, nms_order, keep, footprints}, out);
+    }
+    counts = scope.counts();
+  }
+  EXPECT_EQ(counts.allocations, 0U);
+  EXPECT_EQ(counts.frees, 0U);
+  EXPECT_GT(ps.pillars, 1000);
+  EXPECT_GT(dr.candidates, n) << "the pre_max cut must have been exercised";
+  EXPECT_GT(dr.count, 0U);
+}
+
+}  // namespace
+}  // namespace mixsup::detectors

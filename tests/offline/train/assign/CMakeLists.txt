@@ -1,0 +1,9 @@
+# offline/train/assign: MixSup assignment, losses (finite differences) and augmentation.
+mixsup_test(train_assign_test
+  SOURCES
+    assign_test.cpp
+    augment_test.cpp
+    gt_database_test.cpp
+    loss_test.cpp
+  DEPS mixsup::train_assign mixsup::labels mixsup::geometry mixsup::dataset
+  LABELS offline)

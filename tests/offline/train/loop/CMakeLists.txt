@@ -1,0 +1,7 @@
+# offline/train/loop: exact resume, refusal of a foreign checkpoint, and a short run that
+# overfits a few synthetic frames to a high AP (train -> export -> frozen inference -> eval).
+mixsup_test(train_loop_test
+  SOURCES train_loop_test.cpp
+  DEPS mixsup::train_loop mixsup::model mixsup::detectors mixsup::eval mixsup::sim
+       mixsup::labels mixsup::test_threads
+  LABELS offline)

@@ -1,0 +1,201 @@
+#include "mixsup/train/loop/train_loop.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "mixsup/detectors/inference.hpp"
+#include "mixsup/eval/evaluate.hpp"
+#include "mixsup/labels/label_set.hpp"
+#include "mixsup/model/detector_file.hpp"
+#include "mixsup/sim/sensor.hpp"
+#include "mixsup/testing/threads.hpp"
+#include "mixsup/train/error.hpp"
+#include "mixsup/train/loop/training_data.hpp"
+
+namespace mixsup::train {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A detector small enough to train in seconds: 25.6 m x 25.6 m ahead, 80 x 80 pillars.
+detectors::Config tiny_model() {
+  detectors::Config c;
+  c.grid = {.x_min = 0.0F,
+            .x_max = 25.6F,
+            .y_min = -12.8F,
+            .y_max = 12.8F,
+            .z_min = -3.0F,
+            .z_max = 1.0F,
+            .pillar = 0.32F};
+  c.capacity = {.max_points = 150'000, .max_pillars = 6'400};
+  c.backbone.pfn_channels = 16;
+  c.backbone.channels = {16, 32, 32};
+  c.backbone.convs = {1, 1, 1};
+  c.backbone.up_channels = 16;
+  c.backbone.head_channels = 32;
+  c.backbone.bn_momentum = 0.1F;
+  return c;
+}
+
+struct Data {
+  std::vector<io::Frame> frames;
+  labels::LabelSet set;
+  TrainingData training;
+};
+
+const Data& data() {
+  static const Data d = [] {
+    Data out;
+    for (std::uint64_t s = 0; s < 4; ++s) {
+      out.frames.push_back(
+          sim::simulate_frame(sim::preset("default"), {}, 100 + s, "00000" + std::to_string(s)));
+    }
+    labels::LabelConfig lc;
+    lc.mode = labels::BudgetMode::all_boxes;
+    out.set = labels::make_label_set(out.frames, lc);
+    out.training = make_training_data(out.frames, out.set);
+    return out;
+  }();
+  return d;
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("mixsup_train_loop_" + name);
+  fs::remove_all(p);
+  return p;
+}
+
+TrainOptions options(const fs::path& out) {
+  TrainOptions o;
+  o.model = tiny_model();
+  o.epochs = 2;
+  o.batch_size = 2;
+  o.replicas = 2;
+  o.threads = mixsup::testing::usable_threads();  // the numbers do not depend on it
+  o.out_dir = out;
+  o.checkpoint_every = 100;
+  o.seed = 5;
+  return o;
+}
+
+std::string bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(TrainLoop, StoppedAndResumedRunEqualsAStraightRun) {
+  const fs::path straight = fresh_dir("straight");
+  const TrainResult a = train_detector(options(straight), data().training);
+  ASSERT_TRUE(a.finished);
+  EXPECT_EQ(a.steps, 4);  // 4 frames / batch 2 x 2 epochs
+
+  const fs::path split = fresh_dir("split");
+  TrainOptions first = options(split);
+  first.stop_after_steps = 3;  // mid-epoch: the resumed run must rebuild the epoch's order
+  const TrainResult b1 = train_detector(first, data().training);
+  EXPECT_FALSE(b1.finished);
+  EXPECT_EQ(b1.steps, 3);
+  const TrainResult b2 = train_detector(options(split), data().training);
+  EXPECT_TRUE(b2.resumed);
+  ASSERT_TRUE(b2.finished);
+  EXPECT_EQ(b2.last_loss, a.last_loss);
+  EXPECT_EQ(bytes(a.weights), bytes(b2.weights)) << "weights differ after resume";
+}
+
+TEST(TrainLoop, RefusesACheckpointOfOtherOptions) {
+  const fs::path out = fresh_dir("other");
+  TrainOptions o = options(out);
+  o.stop_after_steps = 1;
+  (void)train_detector(o, data().training);
+  o.max_lr *= 2.0;
+  EXPECT_THROW((void)train_detector(o, data().training), TrainError);
+}
+
+TEST(TrainLoop, RefusesBadOptions) {
+  TrainOptions o = options(fresh_dir("bad"));
+  o.batch_size = 3;  // not a multiple of 2 replicas
+  EXPECT_THROW((void)train_detector(o, data().training), TrainError);
+  o = options(fresh_dir("bad"));
+  o.batch_size = 8;  // more than the 4 frames
+  EXPECT_THROW((void)train_detector(o, data().training), TrainError);
+}
+
+// Marks ground truth outside the detector's grid as unknown (ignored by the evaluator): the
+// simulated world is 360 degrees, the detector sees the grid only.
+std::vector<io::Frame> ground_truth_in_grid(const detectors::Config& c) {
+  std::vector<io::Frame> gt = data().frames;
+  for (io::Frame& f : gt) {
+    f.points.clear();
+    for (io::Object& o : f.objects) {
+      if (!(o.box.x >= c.grid.x_min && o.box.x < c.grid.x_max && o.box.y >= c.grid.y_min &&
+            o.box.y < c.grid.y_max)) {
+        o.difficulty = io::Difficulty::unknown;
+      }
+    }
+  }
+  return gt;
+}
+
+TEST(TrainLoop, OverfitsAFewFramesToAHighAp) {
+  const fs::path out = fresh_dir("overfit");
+  TrainOptions o = options(out);
+  o.epochs = 40;
+  o.augmentation = false;
+  o.max_lr = 1e-2;
+  o.checkpoint_every = 1000;
+  const TrainResult r = train_detector(o, data().training);
+  ASSERT_TRUE(r.finished);
+
+  model::FrozenDetector model;
+  const weights::Error e = model::load_frozen_detector(r.weights, model);
+  ASSERT_TRUE(e.ok()) << e.message();
+  detectors::Inference inference(model.config, model.graph);
+  ASSERT_EQ(inference.bind([&](std::string_view n) {
+    const weights::TensorInfo* t = model.file.find(n);
+    return t == nullptr ? std::span<const float>{} : t->floats();
+  }),
+            nn::Status::ok);
+  detectors::InferenceStorage storage(inference);
+  std::vector<std::vector<io::Object>> predictions;
+  for (const io::Frame& f : data().frames) {
+    const detectors::InferenceResult res = inference.run(f.points, storage.buffers());
+    ASSERT_EQ(res.status, nn::Status::ok);
+    auto& p = predictions.emplace_back();
+    for (const detectors::Detection& d : res.detections) {
+      io::Object obj;
+      obj.type = io::object_type(static_cast<io::ObjectClass>(d.cls));
+      obj.box = d.box;
+      obj.score = d.score;
+      p.push_back(obj);
+    }
+  }
+  const std::vector<io::Frame> gt = ground_truth_in_grid(o.model);
+  // KITTI's AP needs over 40 ground-truth objects: below that, its 41 recall positions outnumber
+  // the thresholds and a perfect curve scores (num_gt - 1) / 40. The frames count 6 times
+  // over (with their own predictions), which leaves precision and recall as they are.
+  std::vector<eval::FrameObjects> frames;
+  for (int copy = 0; copy < 6; ++copy) {
+    for (std::size_t i = 0; i < gt.size(); ++i) {
+      frames.push_back({gt[i].objects, predictions[i]});
+    }
+  }
+  eval::EvalConfig config = eval::EvalConfig::synthetic();
+  config.iou = eval::loose_thresholds();
+  const eval::EvalResult result = eval::evaluate(frames, config);
+  const eval::Curve& car =
+      result.of(io::ObjectClass::car).curve(eval::Metric::bev, io::Difficulty::moderate);
+  ASSERT_GT(car.num_gt, 41U) << "too few cars in the grid to say anything";
+  EXPECT_GT(car.ap_r40, 80.0) << "the detector did not fit " << car.num_gt << " cars";
+  std::printf("overfit: %zu cars, BEV AP R40 (IoU 0.5) %.1f, loss %.4f\n", car.num_gt, car.ap_r40,
+              r.last_loss);
+}
+
+}  // namespace
+}  // namespace mixsup::train

@@ -1,0 +1,191 @@
+// After warm-up, 1,000 frames through the pipeline's own worker thread take no heap memory and
+// no mutex. The counting scopes open and close on the worker thread through WorkerObserver;
+// the host thread (submitting frames, taking detections) is counted too. Positive control: an
+// observer that allocates and locks inside the counted window is caught by the same harness.
+
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "mixsup/model/detector_file.hpp"
+#include "mixsup/runtime/pipeline.hpp"
+#include "mixsup/testing/alloc_counter.hpp"
+#include "mixsup/testing/mutex_counter.hpp"
+#include "mixsup/testing/threads.hpp"
+
+#include "pipeline_fixture.hpp"
+
+namespace mixsup::runtime {
+namespace {
+
+using mixsup::testing::CountHeapCalls;
+using mixsup::testing::CountMutexLocks;
+
+constexpr std::uint64_t kWarmup = 100;
+constexpr std::uint64_t kCounted = 1000;
+
+// Opens the counting scopes on the worker after kWarmup frames, closes them after kCounted more.
+class CountingObserver : public WorkerObserver {
+ public:
+  explicit CountingObserver(bool sabotage) : sabotage_(sabotage) {}
+
+  void after_frame(std::uint64_t processed) noexcept override {
+    if (processed == kWarmup) {
+      heap_.emplace();
+      locks_.emplace();
+      return;
+    }
+    if (processed <= kWarmup || processed > kWarmup + kCounted) {
+      return;
+    }
+    if (sabotage_) {  // what a careless stage would do per frame
+      const std::lock_guard<std::mutex> lock(mutex_);
+      std::vector<float> scratch(16, static_cast<float>(processed));
+      mixsup::testing::escape(scratch.data());
+    }
+    if (processed == kWarmup + kCounted) {
+      allocations = heap_->counts().allocations;
+      frees = heap_->counts().frees;
+      mutex_locks = locks_->locks();
+      heap_.reset();
+      locks_.reset();
+      done.store(true, std::memory_order_release);
+    }
+  }
+
+  std::uint64_t allocations = 0;
+  std::uint64_t frees = 0;
+  std::uint64_t mutex_locks = 0;
+  std::atomic<bool> done{false};
+
+ private:
+  bool sabotage_;
+  std::mutex mutex_;
+  std::optional<CountHeapCalls> heap_;
+  std::optional<CountMutexLocks> locks_;
+};
+
+struct Result {
+  std::uint64_t worker_allocations = 0, worker_frees = 0, worker_locks = 0;
+  std::uint64_t host_allocations = 0, host_frees = 0, host_locks = 0;
+  PipelineCounts counts;
+};
+
+Result run(bool sabotage) {
+  const detectors::Config config = testing::tiny_config();
+  const std::filesystem::path path = testing::write_random_weights(config, "hot-path", 5);
+  model::FrozenDetector model;
+  EXPECT_TRUE(model::load_frozen_detector(path, model).ok());
+  std::filesystem::remove(path);  // the mapping stays valid
+  CountingObserver observer(sabotage);
+  PipelineConfig pc;
+  pc.observer = &observer;
+  std::unique_ptr<Pipeline> p;
+  const StartError e = Pipeline::create(std::move(model), pc, p);
+  EXPECT_TRUE(e.ok()) << e.message;
+  if (!p) {
+    return {};
+  }
+  // Frames made before anything is counted; every 7th is over capacity, every 11th all NaN.
+  std::vector<std::vector<geometry::Point>> frames;
+  for (std::uint64_t f = 0; f < 16; ++f) {
+    frames.push_back(testing::synthetic_frame(f, f % 7 == 0 ? 3000 : 500 + 80 * f));
+    if (f % 11 == 0) {
+      for (std::size_t i = 0; i < frames.back().size(); i += 2) {
+        frames.back()[i].z = std::numeric_limits<float>::quiet_NaN();
+      }
+    }
+  }
+  EXPECT_TRUE(p->start().ok());
+  Result r;
+  // Keeps one frame waiting whenever the worker is busy, so the worker never idles (on a
+  // loaded 2-core host an idle worker's wake-ups dominate the run time); every 4th frame is
+  // sent regardless, so latest-wins replaces waiting frames inside the counted window too.
+  auto host = [&](std::uint64_t until) {
+    std::uint64_t id = p->stats().frames.submitted.value();
+    const QueueCounters& q = p->stats().frames;
+    while (!observer.done.load(std::memory_order_acquire) &&
+           p->stats().frames_processed.value() < until) {
+      const std::uint64_t gone = q.taken.value() + q.dropped_queue_full.value() +
+                                 q.dropped_superseded.value() + q.dropped_stale.value();
+      if (q.submitted.value() <= gone || id % 4 == 0) {
+        (void)p->submit_points(frames[id % frames.size()], id);
+        ++id;
+      } else {
+        std::this_thread::yield();
+      }
+      DetectionSlot slot;
+      while (p->take_detections(slot) == Status::ok) {
+        (void)p->release_detections(slot);
+      }
+    }
+  };
+  host(kWarmup);
+  {
+    CountHeapCalls heap;
+    CountMutexLocks locks;
+    host(kWarmup + kCounted + 1);
+    r.host_allocations = heap.counts().allocations;
+    r.host_frees = heap.counts().frees;
+    r.host_locks = locks.locks();
+  }
+  p->stop();
+  EXPECT_TRUE(observer.done.load());
+  r.worker_allocations = observer.allocations;
+  r.worker_frees = observer.frees;
+  r.worker_locks = observer.mutex_locks;
+  r.counts = p->counts();
+  return r;
+}
+
+TEST(PipelineHotPathTest, SabotagedObserverIsCaughtOnTheWorkerThread) {
+  MIXSUP_REQUIRE_THREADS();
+  if (!mixsup::testing::counting_available() && !mixsup::testing::mutex_counting_available()) {
+    GTEST_SKIP() << "the sanitizer owns the allocator and pthread in this build";
+  }
+  const Result r = run(true);
+  if (mixsup::testing::counting_available()) {
+    EXPECT_GE(r.worker_allocations, kCounted);
+    EXPECT_GE(r.worker_frees, kCounted);
+  }
+  if (mixsup::testing::mutex_counting_available()) {
+    EXPECT_GE(r.worker_locks, kCounted);
+  }
+}
+
+TEST(PipelineHotPathTest, ThousandFramesOnTheWorkerTakeNoHeapAndNoMutex) {
+  MIXSUP_REQUIRE_THREADS();
+  const Result r = run(false);
+  if (mixsup::testing::counting_available()) {
+    EXPECT_EQ(r.worker_allocations, 0U);
+    EXPECT_EQ(r.worker_frees, 0U);
+    EXPECT_EQ(r.host_allocations, 0U);
+    EXPECT_EQ(r.host_frees, 0U);
+  }
+  if (mixsup::testing::mutex_counting_available()) {
+    EXPECT_EQ(r.worker_locks, 0U);
+    EXPECT_EQ(r.host_locks, 0U);
+  }
+  // The counted frames exercised the real paths: network, detections, truncation, rejection.
+  const PipelineCounts& c = r.counts;
+  EXPECT_GE(c.base.frames_processed, kWarmup + kCounted);
+  EXPECT_EQ(c.base.latency[static_cast<std::size_t>(Stage::network)].count,
+            c.base.frames_processed);
+  EXPECT_GT(c.detections_out, 0U);
+  EXPECT_GT(c.base.points_over_capacity, 0U);
+  EXPECT_GT(c.base.points_out_of_range, 0U);
+  EXPECT_GT(c.base.points_nan_inf, 0U);
+  EXPECT_EQ(c.frames_network_failed, 0U);
+  std::printf("%s", format(c).c_str());
+}
+
+}  // namespace
+}  // namespace mixsup::runtime
