@@ -18,9 +18,9 @@ SlotPoolConfig detection_pool_config(const PipelineConfig& c, std::int32_t post_
 SlotPoolConfig frames_config(const PipelineConfig& c, std::int32_t max_points) {
   SlotPoolConfig f =
       frame_pool_config(static_cast<std::uint32_t>(max_points), c.deadline_ns, c.frame_queue_depth);
-  if (c.frame_slots != 0) {
-    f.slots = c.frame_slots;
-  }
+  // The pool's minimum by default: a deep queue skipping to the newest holds one slot more.
+  f.slots = c.frame_slots != 0 ? c.frame_slots
+                               : c.frame_queue_depth + (c.frame_queue_depth > 1 ? 3U : 2U);
   return f;
 }
 

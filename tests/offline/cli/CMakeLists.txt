@@ -8,7 +8,8 @@ function(cli_test name regex)
   set_tests_properties(cli.${name} PROPERTIES PASS_REGULAR_EXPRESSION "${regex}" LABELS offline)
 endfunction()
 
-cli_test(help "Subcommands:.*sim.*labels.*stats.*render" --help)
+cli_test(help "Subcommands:.*sim.*labels.*stats.*render.*train.*detect.*eval.*export.*compare"
+         --help)
 cli_test(sim_help "--preset.*default" sim --help)
 cli_test(stats_kitti "frames +6.*\\| Car \\| 5 \\|.*\\| Cyclist \\| 1 \\|.*\\| Pedestrian \\| 2 \\|"
          stats ${_kitti})
@@ -30,3 +31,10 @@ add_test(NAME cli.pipeline
                  "-DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR}" -DWORK=${_work}/pipeline
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/pipeline.cmake)
 set_tests_properties(cli.pipeline PROPERTIES LABELS offline TIMEOUT 600)
+
+# labels -> train (stopped and resumed) -> export -> detect -> eval -> compare -> render.
+add_test(NAME cli.detector
+         COMMAND ${CMAKE_COMMAND} -DMIXSUP=$<TARGET_FILE:mixsup>
+                 "-DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR}" -DWORK=${_work}/detector
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/detector.cmake)
+set_tests_properties(cli.detector PROPERTIES LABELS offline TIMEOUT 900)

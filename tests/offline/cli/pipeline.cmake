@@ -2,17 +2,7 @@
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 
-function(run expect)
-  execute_process(COMMAND ${EMULATOR} ${MIXSUP} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out
-                  ERROR_VARIABLE err)
-  message(STATUS "mixsup ${ARGN}\n${out}")
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "mixsup ${ARGN} exited ${rc}: ${err}")
-  endif()
-  if(NOT out MATCHES "${expect}")
-    message(FATAL_ERROR "mixsup ${ARGN}: output does not match '${expect}'")
-  endif()
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/run_mixsup.cmake)
 
 run("wrote 3 frames of preset 'default'" sim --out ${WORK}/data --frames 3 --seed 7)
 run("frames +3 \\(with point labels\\).*\\| Car \\|" stats ${WORK}/data)

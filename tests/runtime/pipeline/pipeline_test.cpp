@@ -243,6 +243,27 @@ TEST_F(PipelineTest, MaxPointsOverridesTheModelCapacity) {
   EXPECT_EQ(p->counts().base.points_over_capacity, 150U);
 }
 
+TEST_F(PipelineTest, DeepFrameQueueGetsTheSlotsItNeeds) {
+  PipelineConfig pc;
+  pc.frame_queue_depth = 4;
+  const std::unique_ptr<Pipeline> p = make(pc);
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->arena().plan().find("frames.headers")->bytes, 7 * sizeof(SlotHeader));
+  const std::vector<geometry::Point> points = synthetic_frame(8, 500);
+  for (std::uint64_t f = 0; f < 6; ++f) {  // 6 into a queue of 4: the 2 oldest dropped
+    ASSERT_EQ(p->submit_points(points, f), Status::ok);
+  }
+  ASSERT_EQ(p->process_one(), Status::ok);  // the newest; the 3 others superseded
+  DetectionSlot slot;
+  ASSERT_EQ(p->take_detections(slot), Status::ok);
+  EXPECT_EQ(slot.header().id, 5U);
+  ASSERT_EQ(p->release_detections(slot), Status::ok);
+  const PipelineCounts c = p->counts();
+  EXPECT_EQ(c.base.frames.dropped_queue_full, 2U);
+  EXPECT_EQ(c.base.frames.dropped_superseded, 3U);
+  EXPECT_EQ(p->process_one(), Status::empty);
+}
+
 TEST_F(PipelineTest, BadConfigurationsAreRefusedWithAMessage) {
   PipelineConfig pc;
   pc.frame_queue_depth = 4;

@@ -63,7 +63,7 @@ struct PipelineConfig {
   // capacity.max_points. The network is planned at this capacity.
   std::int32_t max_points = 0;
   std::uint32_t frame_queue_depth = 1;      // waiting frames (power of two); 1 is a mailbox
-  std::uint32_t frame_slots = 0;            // 0: frame_queue_depth + 2 (the pool's minimum)
+  std::uint32_t frame_slots = 0;            // 0: the minimum (depth + 2, + 1 when deep)
   std::int64_t deadline_ns = 0;             // > 0: frames older than this when taken are dropped
   std::uint32_t detection_queue_depth = 2;  // detection sets waiting for the host
   std::uint32_t detection_slots = 4;        // >= detection_queue_depth + 2

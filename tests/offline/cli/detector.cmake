@@ -1,0 +1,42 @@
+# The detector's commands end to end on a tiny synthetic set: labels -> train (stopped, then
+# resumed) -> export -> detect -> eval -> compare -> render with predictions, and the refusal of
+# a bad weights file. A small model config keeps it to seconds (and one thread: qemu-user on
+# the build VMs cannot start threads).
+file(REMOVE_RECURSE ${WORK})
+file(MAKE_DIRECTORY ${WORK})
+
+include(${CMAKE_CURRENT_LIST_DIR}/run_mixsup.cmake)
+
+file(WRITE ${WORK}/model.json [=[
+{"grid": {"x_min": 0, "x_max": 25.6, "y_min": -12.8, "y_max": 12.8, "pillar": 0.32},
+ "capacity": {"max_pillars": 6400},
+ "backbone": {"pfn_channels": 8, "channels": [8, 16, 16], "convs": [0, 1, 1],
+              "up_channels": 8, "head_channels": 16, "bn_momentum": 0.1}}
+]=])
+run("wrote 3 frames" sim --out ${WORK}/data --frames 3 --seed 21)
+run("cost" labels --data ${WORK}/data --out ${WORK}/labels.json --share 0.5 --seed 1)
+set(train train --data ${WORK}/data --labels ${WORK}/labels.json --out ${WORK}/run --config
+    ${WORK}/model.json --epochs 2 --batch 2 --threads 1 --log-every 1)
+run("stopped after step 1; rerun the same command to resume" ${train} --stop-after 1)
+run("trained 2 steps \\(resumed\\).*weights.mixsupw" ${train})
+run("exported .*checkpoint.bin \\(step 2\\)" export --run ${WORK}/run --out ${WORK}/again.mixsupw)
+file(SHA256 ${WORK}/run/weights.mixsupw trained)
+file(SHA256 ${WORK}/again.mixsupw exported)
+if(NOT trained STREQUAL exported)
+  message(FATAL_ERROR "export of the final checkpoint differs from the weights train wrote")
+endif()
+run("wrote 3 result files" detect --weights ${WORK}/run/weights.mixsupw --data ${WORK}/data
+    --out ${WORK}/results)
+run("Car.*JSON summary" eval --data ${WORK}/data --results ${WORK}/results)
+run("\\| run \\| Car 3D.*\\| mix \\|" compare --data ${WORK}/data --weights
+    ${WORK}/run/weights.mixsupw --run mix=${WORK}/results:${WORK}/labels.json)
+run("wrote .*p.png .*predictions" render --data ${WORK}/data --frame 000000 --predictions
+    ${WORK}/results --out ${WORK}/p.png)
+
+# A corrupt weights file: a clear message and a non-zero exit.
+file(WRITE ${WORK}/bad.mixsupw "not a weights file")
+execute_process(COMMAND ${EMULATOR} ${MIXSUP} detect --weights ${WORK}/bad.mixsupw --data
+                        ${WORK}/data --out ${WORK}/bad RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT err MATCHES "bad.mixsupw")
+  message(FATAL_ERROR "detect accepted a bad weights file (rc ${rc}): ${err}")
+endif()
