@@ -177,21 +177,30 @@ TEST(TrainLoop, OverfitsAFewFramesToAHighAp) {
     }
   }
   const std::vector<io::Frame> gt = ground_truth_in_grid(o.model);
-  // KITTI's AP needs over 40 ground-truth objects: below that, its 41 recall positions outnumber
-  // the thresholds and a perfect curve scores (num_gt - 1) / 40. The frames count 6 times
-  // over (with their own predictions), which leaves precision and recall as they are.
-  std::vector<eval::FrameObjects> frames;
-  for (int copy = 0; copy < 6; ++copy) {
-    for (std::size_t i = 0; i < gt.size(); ++i) {
-      frames.push_back({gt[i].objects, predictions[i]});
-    }
-  }
   eval::EvalConfig config = eval::EvalConfig::synthetic();
   config.iou = eval::loose_thresholds();
-  const eval::EvalResult result = eval::evaluate(frames, config);
+  // KITTI's AP needs over 40 ground-truth objects: below that, its 41 recall positions outnumber
+  // the thresholds and a perfect curve scores (num_gt - 1) / 40. The frames count as many times
+  // over (with their own predictions) as that takes, which leaves precision and recall as they
+  // are. How many cars the grid holds depends on the platform's libm (the simulator's frames).
+  const auto evaluate = [&](int copies) {
+    std::vector<eval::FrameObjects> frames;
+    for (int copy = 0; copy < copies; ++copy) {
+      for (std::size_t i = 0; i < gt.size(); ++i) {
+        frames.push_back({gt[i].objects, predictions[i]});
+      }
+    }
+    return eval::evaluate(frames, config);
+  };
+  const std::size_t cars = evaluate(1)
+                               .of(io::ObjectClass::car)
+                               .curve(eval::Metric::bev, io::Difficulty::moderate)
+                               .num_gt;
+  ASSERT_GE(cars, 4U) << "too few cars in the grid to say anything";
+  const eval::EvalResult result = evaluate(static_cast<int>(41 / cars + 1));
   const eval::Curve& car =
       result.of(io::ObjectClass::car).curve(eval::Metric::bev, io::Difficulty::moderate);
-  ASSERT_GT(car.num_gt, 41U) << "too few cars in the grid to say anything";
+  ASSERT_GT(car.num_gt, 41U);
   EXPECT_GT(car.ap_r40, 80.0) << "the detector did not fit " << car.num_gt << " cars";
   std::printf("overfit: %zu cars, BEV AP R40 (IoU 0.5) %.1f, loss %.4f\n", car.num_gt, car.ap_r40,
               r.last_loss);
