@@ -56,7 +56,7 @@ void run_train(TrainArgs& a) {
   std::fprintf(stderr, "train: loading %zu frames of %s\n", set.frames.size(), a.data.c_str());
   Progress load("load", set.frames.size());
   const train::TrainingData data = train::load_training_data(
-      a.data, set, [&](std::size_t done, std::size_t) { load.update(done); });
+      a.data, set, [&](std::size_t done, std::size_t) { load.update(done); }, o.threads);
   load.finish();
   std::fprintf(stderr, "train: %zu box labels, %zu cluster labels, %zu in the paste database\n",
                data.box_labels, data.cluster_labels, data.database.size());
