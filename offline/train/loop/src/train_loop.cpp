@@ -15,6 +15,8 @@
 #include "mixsup/train/graph_trainer.hpp"
 #include "mixsup/train/loop/prepared_batch.hpp"
 
+#include "parallel.hpp"
+
 namespace mixsup::train {
 namespace {
 
@@ -177,34 +179,13 @@ TrainResult train_detector(const TrainOptions& o, const TrainingData& data,
     const auto first = static_cast<std::size_t>(step % per_epoch) * batch;
 
     // Prepare the batch: sample k on thread k % threads, each with its own seed.
-    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
-    const auto work = [&](int t) {
-      try {
-        for (std::size_t k = static_cast<std::size_t>(t); k < batch;
-             k += static_cast<std::size_t>(threads)) {
-          const std::size_t index = order[first + k];
-          const std::uint64_t seed =
-              mix(o.seed, kSampleAugment, static_cast<std::uint64_t>(epoch) << 32 | index);
-          prepare_sample(o.model, assign_config, augment, &data.database, seed, data.samples[index],
-                         scratch[static_cast<std::size_t>(t)], prepared[k]);
-        }
-      } catch (...) {
-        errors[static_cast<std::size_t>(t)] = std::current_exception();
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) {
-      pool.emplace_back(work, t);
-    }
-    work(0);
-    for (std::thread& th : pool) {
-      th.join();
-    }
-    for (const std::exception_ptr& e : errors) {
-      if (e) {
-        std::rethrow_exception(e);
-      }
-    }
+    detail::for_each_strided(batch, threads, [&](std::size_t k, std::size_t t) {
+      const std::size_t index = order[first + k];
+      const std::uint64_t seed =
+          mix(o.seed, kSampleAugment, static_cast<std::uint64_t>(epoch) << 32 | index);
+      prepare_sample(o.model, assign_config, augment, &data.database, seed, data.samples[index],
+                     scratch[t], prepared[k]);
+    });
 
     double peaks = 0.0;
     double boxes = 0.0;

@@ -7,6 +7,8 @@
 #include "mixsup/kitti/dataset.hpp"
 #include "mixsup/train/error.hpp"
 
+#include "parallel.hpp"
+
 namespace mixsup::train {
 namespace {
 
@@ -59,31 +61,10 @@ TrainingData load_training_data(const std::filesystem::path& dataset, const labe
   for (std::size_t begin = 0; begin < n; begin += kChunk) {
     const std::size_t end = std::min(n, begin + kChunk);
     std::vector<io::Frame> frames(end - begin);
-    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
-    const auto work = [&](int t) {
-      try {
-        for (std::size_t i = begin + static_cast<std::size_t>(t); i < end;
-             i += static_cast<std::size_t>(threads)) {
-          frames[i - begin] = kitti::read_frame(dataset, set.frames[i].frame_id);
-          data.samples[i] = make_sample(frames[i - begin], set.frames[i]);
-        }
-      } catch (...) {
-        errors[static_cast<std::size_t>(t)] = std::current_exception();
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) {
-      pool.emplace_back(work, t);
-    }
-    work(0);
-    for (std::thread& th : pool) {
-      th.join();
-    }
-    for (const std::exception_ptr& e : errors) {
-      if (e) {
-        std::rethrow_exception(e);
-      }
-    }
+    detail::for_each_strided(end - begin, threads, [&](std::size_t k, std::size_t) {
+      frames[k] = kitti::read_frame(dataset, set.frames[begin + k].frame_id);
+      data.samples[begin + k] = make_sample(frames[k], set.frames[begin + k]);
+    });
     add_to_database(frames, set, begin, data.database);
     if (progress) {
       progress(end, n);
