@@ -15,3 +15,8 @@ mixsup_executable(ring_bench ROOM bench SOURCES ring_bench.cpp
                   DEPS mixsup::runtime_concurrency mixsup_bench_table)
 mixsup_executable(runtime_bench ROOM bench SOURCES runtime_bench.cpp
                   DEPS mixsup::runtime_pipeline mixsup::sim mixsup_bench_table)
+if(TARGET mixsup::dds)
+  mixsup_executable(dds_latency_bench ROOM bench SOURCES dds_latency_bench.cpp
+                    DEPS mixsup::dds mixsup_bench_table)
+  target_compile_definitions(dds_latency_bench PRIVATE MIXSUP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

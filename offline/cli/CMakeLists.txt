@@ -19,3 +19,10 @@ mixsup_executable(mixsup ROOM offline
     src/cmd_compare.cpp
   DEPS mixsup::kitti mixsup::labels mixsup::render mixsup::sim mixsup::train_loop
        mixsup::train_graph mixsup::model mixsup::detectors mixsup::eval nlohmann_json::nlohmann_json CLI11::CLI11)
+
+# replay / listen: the DDS side of the tool, where Cyclone DDS is there.
+if(TARGET mixsup::dds)
+  target_sources(mixsup PRIVATE src/cmd_replay.cpp src/cmd_listen.cpp src/dds_common.cpp)
+  target_link_libraries(mixsup PRIVATE mixsup::dds)
+  target_compile_definitions(mixsup PRIVATE MIXSUP_WITH_DDS)
+endif()

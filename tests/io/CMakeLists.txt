@@ -26,3 +26,6 @@ mixsup_test(model_test
   SOURCES model/config_json_test.cpp
   DEPS mixsup::model
   LABELS io)
+if(CycloneDDS_FOUND)
+  add_subdirectory(dds)
+endif()

@@ -12,8 +12,10 @@
 #include "mixsup/eval/evaluate.hpp"
 #include "mixsup/eval/report.hpp"
 #include "mixsup/eval/result_files.hpp"
+#include "mixsup/model/detector_file.hpp"
 
 #include "commands.hpp"
+#include "eval_region.hpp"
 
 namespace mixsup::cli {
 namespace {
@@ -27,6 +29,7 @@ struct EvalArgs {
   std::string min_height = "protocol";
   std::string dont_care = "image_box";
   std::size_t limit = 0;
+  std::string grid_of;
 };
 
 // Synthetic data sets carry point labels; real KITTI never does.
@@ -70,8 +73,15 @@ eval::EvalConfig make_config(const EvalArgs& a) {
 
 void run_eval(const EvalArgs& a) {
   const eval::EvalConfig cfg = make_config(a);
-  const eval::GroundTruth gt = eval::load_ground_truth(a.data, a.limit);
-  const eval::ResultFolder res = eval::read_result_folder(a.results, gt.ids, gt.calibs);
+  eval::GroundTruth gt = eval::load_ground_truth(a.data, a.limit);
+  eval::ResultFolder res = eval::read_result_folder(a.results, gt.ids, gt.calibs);
+  if (!a.grid_of.empty()) {
+    model::FrozenDetector model;
+    if (const weights::Error e = model::load_frozen_detector(a.grid_of, model); !e.ok()) {
+      throw std::runtime_error("--grid-of: " + e.message());
+    }
+    restrict_to_grid(model.config.grid, gt.objects, res.predictions);
+  }
   if (res.missing_files > 0) {
     std::fprintf(stderr, "mixsup eval: %zu of %zu frames have no result file (no detections)\n",
                  res.missing_files, gt.ids.size());
@@ -119,6 +129,9 @@ void add_eval(CLI::App& app) {
   cmd->add_option("--dont-care", a->dont_care,
                   "image_box: detections mostly inside a DontCare 2-D box are ignored; none")
       ->capture_default_str();
+  cmd->add_option("--grid-of", a->grid_of,
+                  "Frozen weights: evaluate only inside that detector's grid (ground truth "
+                  "outside is ignored, detections outside dropped), as `compare` does");
   cmd->add_option("--limit", a->limit, "Evaluate only the first N frames (0: all)")
       ->capture_default_str();
   cmd->callback([a] { run_eval(*a); });

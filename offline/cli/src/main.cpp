@@ -11,7 +11,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "mixsup: label-efficient LiDAR 3D detection (MixSup). Synthetic data, mixed-grained "
       "labels, statistics and pictures of KITTI-layout data sets; training, detection, evaluation "
-      "and export of the centerpoint-pillar detector."};
+      "and export of the centerpoint-pillar detector; replay and listen on DDS."};
   app.require_subcommand(1);
   mixsup::cli::add_sim(app);
   mixsup::cli::add_labels(app);
@@ -22,6 +22,10 @@ int main(int argc, char** argv) {
   mixsup::cli::add_eval(app);
   mixsup::cli::add_export(app);
   mixsup::cli::add_compare(app);
+#ifdef MIXSUP_WITH_DDS
+  mixsup::cli::add_replay(app);
+  mixsup::cli::add_listen(app);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,208 @@
+// mixsup's own publish -> take latency for LiDAR clouds on loopback DDS, measured like
+// Cyclone's ddsperf ping/pong: a forked pong process takes each cloud and writes it back, the
+// ping side times write -> echo taken and reports RTT/2. Both sides use io/dds (the node's
+// wrappers, pre-sized samples, XCDR1 PointCloud2 on rt/ topics). Two Cyclone configurations:
+//   default  Cyclone 0.10's defaults on lo (runtime/node/config/cyclonedds-loopback-default.xml)
+//   tuned    64 kB messages and fragments, 4 MiB socket buffers (cyclonedds-loopback.xml)
+// each on its own domain, created from the file with dds_create_domain. Compare with ddsperf in
+// the same run: bench/dds_ddsperf prints its figures for the same two files.
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <signal.h>
+#include <sstream>
+#include <string>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "mixsup/bench/table_reporter.hpp"
+#include "mixsup/dds/entities.hpp"
+#include "mixsup/dds/point_cloud.hpp"
+#include "mixsup/dds/sample.hpp"
+
+namespace {
+
+namespace dds = mixsup::dds;
+using Cloud = dds::PointCloud2Msg;
+
+#ifndef MIXSUP_SOURCE_DIR
+#error "MIXSUP_SOURCE_DIR must name the source tree (for the Cyclone configuration files)"
+#endif
+
+const char* const kConfigs[] = {"cyclonedds-loopback-default.xml", "cyclonedds-loopback.xml"};
+constexpr std::uint32_t kBaseDomain = 190;
+
+std::string read_config(int which) {
+  const std::string path =
+      std::string(MIXSUP_SOURCE_DIR) + "/runtime/node/config/" + kConfigs[which];
+  std::ifstream in(path);
+  if (!in) {
+    std::fprintf(stderr, "dds_latency_bench: cannot read %s\n", path.c_str());
+    std::exit(1);
+  }
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct Endpoints {
+  dds::Participant participant;
+  dds::Topic ping, pong;
+  dds::Writer writer;
+  dds::Reader reader;
+};
+
+void must(const dds::DdsError& e, const char* what) {
+  if (!e.ok()) {
+    std::fprintf(stderr, "dds_latency_bench: %s: %s\n", what, e.message.c_str());
+    std::exit(1);
+  }
+}
+
+// The ping side writes on "ping" and reads "pong"; the pong side the other way round.
+void open(int config, bool ping_side, Endpoints& ep) {
+  const std::uint32_t domain = kBaseDomain + static_cast<std::uint32_t>(config);
+  // Once per process and configuration: later repetitions join the domain made first.
+  static bool created[2] = {false, false};
+  if (!created[config]) {
+    const std::string xml = read_config(config);
+    if (dds_create_domain(domain, xml.c_str()) < 0) {
+      std::fprintf(stderr, "dds_latency_bench: dds_create_domain(%u) failed\n", domain);
+      std::exit(1);
+    }
+    created[config] = true;
+  }
+  const dds_topic_descriptor_t* type = dds::TypeSupport<Cloud>::descriptor();
+  must(dds::Participant::create(domain, ep.participant), "participant");
+  must(dds::Topic::create(ep.participant, type, "mixsup_bench/ping", ep.ping), "topic");
+  must(dds::Topic::create(ep.participant, type, "mixsup_bench/pong", ep.pong), "topic");
+  const dds::QosSpec qos{.reliable = true, .depth = 1};
+  must(dds::Writer::create(ep.participant, ping_side ? ep.ping : ep.pong, qos, ep.writer),
+       "writer");
+  must(dds::Reader::create(ep.participant, ping_side ? ep.pong : ep.ping, qos, ep.reader),
+       "reader");
+}
+
+void wait_matched(Endpoints& ep) {
+  for (int i = 0; i < 500 && (ep.writer.matched_readers() == 0 || ep.reader.matched_writers() == 0);
+       ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the far side's discovery
+}
+
+// Echoes every cloud until its parent goes (PR_SET_PDEATHSIG) or a cloud of width 0 arrives.
+}  // namespace
+
+[[noreturn]] void pong(int config, std::uint32_t max_points);
+[[noreturn]] void pong(int config, std::uint32_t max_points) {
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  Endpoints ep;
+  open(config, false, ep);
+  dds::Sample<Cloud> s;
+  (void)dds::reserve_point_cloud(s.get(), max_points);
+  dds_sample_info_t info{};
+  while (true) {
+    if (!ep.reader.wait(1'000'000'000)) {
+      continue;
+    }
+    while (ep.reader.take_one(s.ptr(), info) > 0) {
+      if (!info.valid_data) {
+        continue;
+      }
+      if (s->width == 0) {
+        std::_Exit(0);
+      }
+      (void)ep.writer.write(s.ptr());
+    }
+  }
+}
+
+namespace {
+
+void BM_CloudPingPong(benchmark::State& state) {
+  const int config = static_cast<int>(state.range(0));
+  const auto points = static_cast<std::uint32_t>(state.range(1));
+  // fork + exec, never a bare fork: this process runs Cyclone's threads after the first run.
+  const std::string arg = "--pong=" + std::to_string(config) + "," + std::to_string(points);
+  const pid_t child = fork();
+  if (child == 0) {
+    execl("/proc/self/exe", "dds_latency_bench", arg.c_str(), static_cast<char*>(nullptr));
+    std::_Exit(127);
+  }
+  {
+    Endpoints ep;
+    open(config, true, ep);
+    wait_matched(ep);
+    std::vector<mixsup::geometry::Point> cloud(points);
+    for (std::uint32_t i = 0; i < points; ++i) {
+      const float f = static_cast<float>(i);
+      cloud[i] = {f * 1e-3F, -f * 1e-3F, 0.5F, f};
+    }
+    dds::Sample<Cloud> out;
+    dds::Sample<Cloud> echo;
+    (void)dds::reserve_point_cloud(out.get(), points);
+    (void)dds::reserve_point_cloud(echo.get(), points);
+    dds_sample_info_t info{};
+    std::int64_t lost = 0;
+    for (auto _ : state) {
+      (void)dds::fill_cloud(cloud, 0, "lidar", out.get());
+      const auto t0 = std::chrono::steady_clock::now();
+      (void)ep.writer.write(out.ptr());
+      bool got = false;
+      // A reliable echo of keep-last 1 can still be lost if a newer one overwrote it; give up on
+      // this round trip after 2 s and count it.
+      while (!got && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(2)) {
+        if (ep.reader.wait(100'000'000)) {
+          while (ep.reader.take_one(echo.ptr(), info) > 0) {
+            got = got || info.valid_data;
+          }
+        }
+      }
+      const double rtt =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      lost += got ? 0 : 1;
+      state.SetIterationTime(rtt / 2.0);
+    }
+    state.counters["lost"] = static_cast<double>(lost);
+    state.counters["MiB"] = static_cast<double>(16.0 * points / (1 << 20));
+    state.SetLabel(kConfigs[config]);
+    (void)dds::fill_cloud({}, 0, "lidar", out.get());  // width 0: the pong's stop
+    (void)ep.writer.write(out.ptr());
+  }
+  int status = 0;
+  for (int i = 0; i < 100 && waitpid(child, &status, WNOHANG) == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (waitpid(child, &status, WNOHANG) == 0) {
+    kill(child, SIGKILL);
+    waitpid(child, &status, 0);
+  }
+}
+// 2 MiB = 131,072 points of 16 bytes (the size; a 64-beam spinning LiDAR's cloud).
+BENCHMARK(BM_CloudPingPong)
+    ->ArgNames({"config", "points"})
+    ->Args({0, 131072})
+    ->Args({1, 131072})
+    ->Args({1, 8192})
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(100);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int config = 0;
+  unsigned points = 0;
+  if (argc == 2 && std::sscanf(argv[1], "--pong=%d,%u", &config, &points) == 2) {
+    pong(config, points);
+  }
+  return mixsup::bench::run_and_print_table(argc, argv, "DDS cloud latency (RTT/2, loopback)");
+}

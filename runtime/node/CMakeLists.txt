@@ -1,0 +1,17 @@
+# The in-vehicle DDS node (issue 7): the pipeline between a PointCloud2 reader and a
+# DetectedObjects writer, its status line and topic, and the mixsup-node program.
+if(NOT TARGET CLI11::CLI11)
+  find_package(CLI11 REQUIRED)
+endif()
+
+mixsup_library(mixsup_node ROOM runtime
+  SOURCES
+    src/node.cpp
+    src/report.cpp
+    src/thread_setup.cpp
+  DEPS mixsup::runtime_pipeline mixsup::dds mixsup::model Threads::Threads)
+add_library(mixsup::node ALIAS mixsup_node)
+
+mixsup_executable(mixsup-node ROOM runtime
+  SOURCES app/main.cpp
+  DEPS mixsup::node CLI11::CLI11)

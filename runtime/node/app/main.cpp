@@ -1,0 +1,96 @@
+// mixsup-node: frozen weights on LiDAR streamed over DDS; detections back out on DDS, ROS 2 /
+// Autoware wire-compatible. Options come from flags or a TOML/INI file (--config); a flag
+// overrides the file. SIGINT / SIGTERM stop it cleanly and print the latency table.
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <exception>
+#include <memory>
+#include <string>
+
+#include "mixsup/node/node.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void on_signal(int /*signal*/) {
+  g_stop.store(true);
+}
+
+void install_signal_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app(
+      "mixsup-node: runs frozen mixsup weights on sensor_msgs/PointCloud2 from DDS and publishes "
+      "autoware_perception_msgs/DetectedObjects (ROS 2 naming, loopback or network)");
+  mixsup::node::NodeOptions o;
+  double duration = 0.0;
+  app.set_config("--config", "", "Options file (TOML or INI: one 'name = value' per option)");
+  app.add_option("--weights", o.weights, "Frozen weights file (mixsup train / export)")->required();
+  app.add_option("--input-topic", o.input_topic, "ROS 2 topic of the clouds")
+      ->capture_default_str();
+  app.add_option("--output-topic", o.output_topic, "ROS 2 topic of the detections")
+      ->capture_default_str();
+  app.add_option("--status-topic", o.status_topic, "ROS 2 topic of the node's status")
+      ->capture_default_str();
+  app.add_option("--frame-id", o.frame_id, "frame_id of the published objects")
+      ->capture_default_str();
+  app.add_option("--domain", o.domain, "DDS domain id")->capture_default_str();
+  app.add_option("--max-points", o.max_points,
+                 "Points per frame into the network (0: the model's capacity); more are "
+                 "truncated and counted");
+  app.add_option("--max-cloud-points", o.max_cloud_points, "Clouds with more points are refused")
+      ->capture_default_str();
+  app.add_option("--max-cloud-bytes", o.max_cloud_bytes,
+                 "Size of the pre-allocated input sample (larger clouds still arrive, Cyclone "
+                 "then grows the buffer once)")
+      ->capture_default_str();
+  app.add_option("--deadline-ms", o.deadline_ms,
+                 "Frames older than this when the worker takes them are dropped (0: none)");
+  app.add_option("--worker-cpu", o.worker_cpu, "Pin the worker thread to this core (-1: no)");
+  app.add_option("--reader-cpu", o.reader_cpu, "Pin the DDS reader thread to this core");
+  app.add_option("--writer-cpu", o.writer_cpu, "Pin the DDS writer thread to this core");
+  app.add_flag("--realtime", o.realtime,
+               "SCHED_FIFO for the reader, worker and writer (needs CAP_SYS_NICE)");
+  app.add_option("--priority", o.priority, "SCHED_FIFO priority with --realtime")
+      ->capture_default_str();
+  app.add_flag("--mlock", o.lock_memory, "mlockall after start-up (failure is reported)");
+  app.add_option("--status-period", o.status_period_s, "Seconds between status lines")
+      ->capture_default_str();
+  app.add_flag("--quiet", o.quiet, "No status line (the status topic is still published)");
+  app.add_option("--duration", duration, "Stop after this many seconds (0: run until a signal)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  install_signal_handlers();
+  try {
+    std::unique_ptr<mixsup::node::Node> node;
+    if (const std::string error = mixsup::node::Node::create(o, node); !error.empty()) {
+      std::fprintf(stderr, "mixsup-node: %s\n", error.c_str());
+      return 1;
+    }
+    std::printf("mixsup-node: serving %s -> %s on domain %u (weights %s, arena %zu bytes)\n",
+                o.input_topic.c_str(), o.output_topic.c_str(), o.domain, o.weights.c_str(),
+                node->pipeline().arena().size());
+    std::fflush(stdout);
+    const int rc = node->run(g_stop, duration);
+    std::printf("mixsup-node: stopped\n%s", mixsup::node::Node::report(node->counts()).c_str());
+    return rc;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "mixsup-node: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,113 @@
+#pragma once
+// mixsup-node: the runtime pipeline as a DDS node that ROS 2 / Autoware systems talk to
+// unchanged. Three threads of its own besides the pipeline's worker:
+//
+//   reader  DDS PointCloud2 (best effort, keep last 1) -> take into one pre-sized sample ->
+//           check the layout (bad clouds counted by reason, dropped) -> points into a frame slot
+//   worker  the pipeline (runtime/pipeline): pillarise, network, decode, NMS
+//   writer  detection slots -> one pre-sized DetectedObjects sample -> DDS (reliable, keep last 1)
+//   host    (the caller of run()) a status line and the status topic every period
+//
+// Every DDS call stays on the reader, writer and host threads: Cyclone allocates and locks
+// inside take and write (DESIGN.md), the worker sees only the pools and the arena.
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "mixsup/model/detector_file.hpp"
+#include "mixsup/runtime/counter.hpp"
+#include "mixsup/runtime/latency_histogram.hpp"
+#include "mixsup/runtime/pipeline.hpp"
+
+namespace mixsup::node {
+
+struct NodeOptions {
+  std::string weights;
+  // ROS 2 topic names; on the wire they become rt/<name> (io/dds).
+  std::string input_topic = "/sensing/lidar/pointcloud";
+  std::string output_topic = "/perception/object_recognition/detection/objects";
+  std::string status_topic = "/mixsup/status";
+  std::string frame_id = "base_link";  // of the published objects (points are in this frame)
+  std::uint32_t domain = 0;
+  std::int32_t max_points = 0;  // per frame into the network; 0: the model's capacity
+  std::uint64_t max_cloud_points = 1'000'000;  // clouds with more points are refused
+  std::uint32_t max_cloud_bytes = 32u << 20;   // the reader's pre-sized sample
+  std::int64_t deadline_ms = 0;                // > 0: frames older than this when taken are dropped
+  int worker_cpu = -1;                         // >= 0: pin the thread to that core
+  int reader_cpu = -1;
+  int writer_cpu = -1;
+  bool realtime = false;  // SCHED_FIFO for reader, worker and writer (priority below)
+  int priority = 10;
+  bool lock_memory = false;  // mlockall(MCL_CURRENT | MCL_FUTURE) after start-up
+  double status_period_s = 1.0;
+  bool quiet = false;  // no status line (the status topic is still published)
+};
+
+// Why a cloud was refused; the first entries mirror dds::CloudFault.
+inline constexpr std::size_t kCloudFaults = 16;
+
+struct NodeCounts {
+  runtime::PipelineCounts pipeline;
+  std::uint64_t clouds_taken = 0;     // valid samples taken from DDS
+  std::uint64_t clouds_rejected = 0;  // refused by the layout check (sum of rejected_by)
+  std::array<std::uint64_t, kCloudFaults> rejected_by{};
+  std::uint64_t clouds_no_slot = 0;     // no free frame slot (counted by the pool as well)
+  std::uint64_t points_non_finite = 0;  // skipped by the reader
+  std::uint64_t published = 0;          // DetectedObjects written
+  std::uint64_t publish_failed = 0;     // dds_write returned an error
+  std::uint64_t objects_published = 0;
+  runtime::LatencySummary take_to_publish{};  // DDS take -> dds_write returned
+};
+
+class Node {
+ public:
+  // Loads the weights, builds the pipeline, creates the DDS entities. Allocates; on failure
+  // returns a message for a person (and `out` stays empty).
+  [[nodiscard]] static std::string create(const NodeOptions& options, std::unique_ptr<Node>& out);
+  ~Node();
+  Node(const Node&) = delete;
+  Node& operator=(const Node&) = delete;
+
+  // Starts the threads, serves until `stop` becomes true (or `duration_s` > 0 passes), stops
+  // them and returns 0, or 1 with a message on stderr when a thread could not start.
+  int run(const std::atomic<bool>& stop, double duration_s = 0.0);
+
+  [[nodiscard]] NodeCounts counts() const noexcept;
+  [[nodiscard]] const runtime::Pipeline& pipeline() const noexcept { return *pipeline_; }
+  // The one-line status ("in 10.0 Hz, out 10.0 Hz, e2e p50 ..."), from two count snapshots.
+  [[nodiscard]] static std::string status_line(const NodeCounts& now, const NodeCounts& before,
+                                               double seconds);
+  // The end-of-run report: the pipeline's table and the node's counters.
+  [[nodiscard]] static std::string report(const NodeCounts& c);
+
+ private:
+  struct Dds;  // the participant, topics, reader and writers, and the pre-sized samples
+  struct Counters {
+    runtime::Counter clouds_taken, clouds_no_slot, points_non_finite, published, publish_failed,
+        objects_published;
+    std::array<runtime::Counter, kCloudFaults> rejected_by{};
+    runtime::LatencyHistogram take_to_publish;
+  };
+  Node();
+
+  void reader_loop() noexcept;
+  void writer_loop() noexcept;
+  void ingest(std::int64_t taken_ns) noexcept;
+  void publish_status(const NodeCounts& now, const NodeCounts& before, double seconds);
+
+  NodeOptions options_;
+  std::unique_ptr<runtime::Pipeline> pipeline_;
+  std::unique_ptr<Dds> dds_;
+  std::unique_ptr<Counters> counters_;
+  // The sensor stamp of frame id k lives at stamps_[k % size]: the reader writes it before
+  // submitting the frame, the writer reads it for the frame's detections.
+  std::unique_ptr<std::array<std::atomic<std::int64_t>, 256>> stamps_;
+  std::atomic<bool> stop_threads_{false};
+  std::uint64_t next_id_ = 0;
+  std::int64_t last_log_ns_ = 0;
+};
+
+}  // namespace mixsup::node

@@ -1,0 +1,342 @@
+#include "mixsup/node/node.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include "mixsup/dds/detections.hpp"
+#include "mixsup/dds/entities.hpp"
+#include "mixsup/dds/point_cloud.hpp"
+#include "mixsup/dds/sample.hpp"
+#include "mixsup/dds/time.hpp"
+
+#include "report.hpp"
+#include "thread_setup.hpp"
+
+namespace mixsup::node {
+
+namespace {
+
+constexpr std::int64_t kReaderWaitNs = 100'000'000;  // how soon a stop request is seen
+constexpr auto kWriterIdle = std::chrono::microseconds(100);
+constexpr std::int64_t kLogEveryNs = 1'000'000'000;  // rate limit of the bad-cloud log line
+constexpr std::size_t kStatusTextBytes = 512;
+
+static_assert(static_cast<std::size_t>(dds::CloudFault::size_overflow) < kCloudFaults);
+
+class PinnedWorker : public runtime::WorkerObserver {
+ public:
+  PinnedWorker(int cpu, bool realtime, int priority) : cpu_(cpu), rt_(realtime), prio_(priority) {}
+  void on_start() noexcept override { ok = setup_this_thread("worker", cpu_, rt_, prio_); }
+  bool ok = true;
+
+ private:
+  int cpu_;
+  bool rt_;
+  int prio_;
+};
+
+// Two frames through the whole pipeline before serving: the first frame otherwise pays for
+// page faults in the arena and the weights mapping (about 250 ms here instead of 60), long
+// enough to drop the next clouds at 10 Hz. The frames are a lattice of points inside the grid.
+std::string warm_up(runtime::Pipeline& p) {
+  const detectors::PillarGrid& g = p.model_config().grid;
+  std::vector<geometry::Point> points;
+  for (float x = g.x_min + 0.5F; x < g.x_max; x += 1.0F) {
+    for (float y = g.y_min + 0.5F; y < g.y_max; y += 1.0F) {
+      points.push_back({x, y, 0.5F * (g.z_min + g.z_max), 0.5F});
+    }
+  }
+  for (std::uint64_t i = 0; i < 2; ++i) {
+    runtime::DetectionSlot out;
+    if (p.submit_points(points, i) != runtime::Status::ok ||
+        p.process_one() != runtime::Status::ok || p.take_detections(out) != runtime::Status::ok ||
+        p.release_detections(out) != runtime::Status::ok) {
+      return "the warm-up frame did not go through the pipeline";
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+struct Node::Dds {
+  dds::Participant participant;
+  dds::Topic input, output, status;
+  dds::Reader reader;
+  dds::Writer writer, status_writer;
+  dds::Sample<dds::PointCloud2Msg> cloud;
+  dds::Sample<dds::DetectedObjectsMsg> objects;
+  dds::Sample<dds::NodeStatusMsg> status_msg;
+  std::unique_ptr<PinnedWorker> worker;
+};
+
+Node::Node()
+    : counters_(std::make_unique<Counters>()),
+      stamps_(std::make_unique<std::array<std::atomic<std::int64_t>, 256>>()) {}
+
+Node::~Node() {
+  stop_threads_.store(true);
+  if (pipeline_ && pipeline_->running()) {
+    pipeline_->stop();
+  }
+}
+
+std::string Node::create(const NodeOptions& o, std::unique_ptr<Node>& out) {
+  out.reset();
+  std::unique_ptr<Node> n(new Node());
+  n->options_ = o;
+  n->dds_ = std::make_unique<Dds>();
+  Dds& d = *n->dds_;
+
+  model::FrozenDetector model;
+  if (const weights::Error e = model::load_frozen_detector(o.weights, model); !e.ok()) {
+    return "cannot load weights: " + e.message();
+  }
+  runtime::PipelineConfig pc;
+  pc.max_points = o.max_points;
+  pc.deadline_ns = o.deadline_ms * 1'000'000;
+  if (o.worker_cpu >= 0 || o.realtime) {
+    d.worker = std::make_unique<PinnedWorker>(o.worker_cpu, o.realtime, o.priority);
+    pc.observer = d.worker.get();
+  }
+  const std::uint32_t max_objects = static_cast<std::uint32_t>(model.config.decode.post_max);
+  if (const runtime::StartError e = runtime::Pipeline::create(std::move(model), pc, n->pipeline_);
+      !e.ok()) {
+    return o.weights + ": " + e.message;
+  }
+
+  if (const std::string e = warm_up(*n->pipeline_); !e.empty()) {
+    return e;
+  }
+
+  auto fail = [](const char* what, const dds::DdsError& e) {
+    return std::string(what) + ": " + e.message;
+  };
+  if (auto e = dds::Participant::create(o.domain, d.participant); !e.ok()) {
+    return fail("DDS participant", e);
+  }
+  if (auto e =
+          dds::Topic::create(d.participant, dds::TypeSupport<dds::PointCloud2Msg>::descriptor(),
+                             o.input_topic, d.input);
+      !e.ok()) {
+    return fail("input topic", e);
+  }
+  if (auto e =
+          dds::Topic::create(d.participant, dds::TypeSupport<dds::DetectedObjectsMsg>::descriptor(),
+                             o.output_topic, d.output);
+      !e.ok()) {
+    return fail("output topic", e);
+  }
+  if (auto e = dds::Topic::create(d.participant, dds::TypeSupport<dds::NodeStatusMsg>::descriptor(),
+                                  o.status_topic, d.status);
+      !e.ok()) {
+    return fail("status topic", e);
+  }
+  if (auto e =
+          dds::Reader::create(d.participant, d.input, {.reliable = false, .depth = 1}, d.reader);
+      !e.ok()) {
+    return fail("input reader", e);
+  }
+  if (auto e =
+          dds::Writer::create(d.participant, d.output, {.reliable = true, .depth = 1}, d.writer);
+      !e.ok()) {
+    return fail("output writer", e);
+  }
+  if (auto e = dds::Writer::create(d.participant, d.status, {.reliable = false, .depth = 1},
+                                   d.status_writer);
+      !e.ok()) {
+    return fail("status writer", e);
+  }
+  // Sized once: Cyclone deserialises into these and reuses their buffers.
+  if (!dds::reserve_point_cloud(d.cloud.get(), o.max_cloud_bytes / 16)) {
+    return "--max-cloud-bytes " + std::to_string(o.max_cloud_bytes) + " is too large";
+  }
+  dds::reserve_detected_objects(d.objects.get(), max_objects);
+  dds::reserve_string(d.status_msg->header.frame_id, kStatusTextBytes);
+  (void)dds::copy_string(d.status_msg->header.frame_id, kStatusTextBytes, o.frame_id.c_str());
+  dds::reserve_string(d.status_msg->drops, kStatusTextBytes);
+  out = std::move(n);
+  return {};
+}
+
+void Node::ingest(std::int64_t taken_ns) noexcept {
+  const dds::PointCloud2Msg& msg = dds_->cloud.get();
+  dds::CloudLayout layout;
+  const dds::CloudFault fault = dds::parse_layout(msg, options_.max_cloud_points, layout);
+  if (fault != dds::CloudFault::none) {
+    counters_->rejected_by[static_cast<std::size_t>(fault)].add();
+    if (taken_ns - last_log_ns_ >= kLogEveryNs) {
+      last_log_ns_ = taken_ns;
+      std::fprintf(stderr,
+                   "mixsup-node: refused a cloud on %s: %s (more are counted, not logged)\n",
+                   options_.input_topic.c_str(), dds::to_string(fault));
+    }
+    return;
+  }
+  runtime::FrameSlot slot;
+  if (pipeline_->acquire_frame(slot) != runtime::Status::ok) {
+    counters_->clouds_no_slot.add();
+    return;
+  }
+  std::size_t non_finite = 0;
+  const std::size_t offered = dds::read_points(msg, layout, slot.storage(), non_finite);
+  slot.set_count(offered);
+  counters_->points_non_finite.add(non_finite);
+  const std::uint64_t id = ++next_id_;
+  (*stamps_)[id % stamps_->size()].store(dds::to_ns(msg.header.stamp), std::memory_order_relaxed);
+  slot.header().id = id;
+  slot.header().stamp_ns = taken_ns;
+  (void)pipeline_->submit_frame(slot);
+}
+
+void Node::reader_loop() noexcept {
+  (void)setup_this_thread("reader", options_.reader_cpu, options_.realtime, options_.priority);
+  dds_sample_info_t info{};
+  while (!stop_threads_.load(std::memory_order_relaxed)) {
+    if (!dds_->reader.wait(kReaderWaitNs)) {
+      continue;
+    }
+    // Bounded: keep-last 1 holds at most one sample; the cap only guards a misbehaving reader.
+    for (int i = 0; i < 16; ++i) {
+      if (dds_->reader.take_one(dds_->cloud.ptr(), info) <= 0) {
+        break;
+      }
+      if (info.valid_data) {
+        counters_->clouds_taken.add();
+        ingest(runtime::steady_now_ns());
+      }
+    }
+  }
+}
+
+void Node::writer_loop() noexcept {
+  (void)setup_this_thread("writer", options_.writer_cpu, options_.realtime, options_.priority);
+  dds::DetectedObjectsMsg& msg = dds_->objects.get();
+  while (true) {
+    runtime::DetectionSlot slot;
+    if (pipeline_->take_detections(slot) != runtime::Status::ok) {
+      if (stop_threads_.load(std::memory_order_relaxed)) {
+        break;
+      }
+      std::this_thread::sleep_for(kWriterIdle);
+      continue;
+    }
+    const std::uint64_t id = slot.header().id;
+    const std::int64_t stamp = (*stamps_)[id % stamps_->size()].load(std::memory_order_relaxed);
+    const std::size_t n =
+        dds::fill_detected_objects(slot.items(), stamp, options_.frame_id.c_str(), msg);
+    const std::int64_t taken_ns = slot.header().stamp_ns;
+    (void)pipeline_->release_detections(slot);
+    if (dds_->writer.write(&msg).ok()) {
+      counters_->published.add();
+      counters_->objects_published.add(n);
+      counters_->take_to_publish.record_span(taken_ns, runtime::steady_now_ns());
+    } else {
+      counters_->publish_failed.add();
+    }
+  }
+}
+
+NodeCounts Node::counts() const noexcept {
+  NodeCounts c;
+  c.pipeline = pipeline_->counts();
+  c.clouds_taken = counters_->clouds_taken.value();
+  for (std::size_t i = 0; i < kCloudFaults; ++i) {
+    c.rejected_by[i] = counters_->rejected_by[i].value();
+    c.clouds_rejected += c.rejected_by[i];
+  }
+  c.clouds_no_slot = counters_->clouds_no_slot.value();
+  c.points_non_finite = counters_->points_non_finite.value();
+  c.published = counters_->published.value();
+  c.publish_failed = counters_->publish_failed.value();
+  c.objects_published = counters_->objects_published.value();
+  c.take_to_publish = counters_->take_to_publish.summarize();
+  return c;
+}
+
+void Node::publish_status(const NodeCounts& now, const NodeCounts& before, double seconds) {
+  dds::NodeStatusMsg& s = dds_->status_msg.get();
+  dds::from_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                   std::chrono::system_clock::now().time_since_epoch())
+                   .count(),
+               s.header.stamp);
+  s.frames_in = now.clouds_taken;
+  s.frames_out = now.published;
+  s.frames_dropped = now.pipeline.base.frames.dropped() + now.clouds_no_slot;
+  s.clouds_rejected = now.clouds_rejected;
+  const double dt = seconds > 0.0 ? seconds : 1.0;
+  s.input_hz = static_cast<float>(static_cast<double>(now.clouds_taken - before.clouds_taken) / dt);
+  s.output_hz = static_cast<float>(static_cast<double>(now.published - before.published) / dt);
+  s.latency_p50_ms = static_cast<float>(static_cast<double>(now.take_to_publish.p50_ns) * 1e-6);
+  s.latency_p99_ms = static_cast<float>(static_cast<double>(now.take_to_publish.p99_ns) * 1e-6);
+  (void)dds::copy_string(s.drops, kStatusTextBytes, drops_text(now).c_str());
+  (void)dds_->status_writer.write(&s);
+}
+
+int Node::run(const std::atomic<bool>& stop, double duration_s) {
+  if (const runtime::StartError e = pipeline_->start(); !e.ok()) {
+    std::fprintf(stderr, "mixsup-node: cannot start the worker: %s\n", e.message.c_str());
+    return 1;
+  }
+  stop_threads_.store(false);
+  std::thread reader;
+  std::thread writer;
+  try {
+    reader = std::thread([this] { reader_loop(); });
+    writer = std::thread([this] { writer_loop(); });
+  } catch (const std::system_error& e) {
+    std::fprintf(stderr, "mixsup-node: cannot start a thread: %s\n", e.what());
+    stop_threads_.store(true);
+    if (reader.joinable()) {
+      reader.join();
+    }
+    pipeline_->stop();
+    return 1;
+  }
+  if (options_.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    std::fprintf(stderr, "mixsup-node: mlockall failed: %s (running unlocked)\n",
+                 std::strerror(errno));
+  }
+
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point start = Clock::now();
+  Clock::time_point last = start;
+  NodeCounts before = counts();
+  const auto period = std::chrono::duration<double>(options_.status_period_s);
+  while (!stop.load()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const Clock::time_point t = Clock::now();
+    if (duration_s > 0.0 && std::chrono::duration<double>(t - start).count() >= duration_s) {
+      break;
+    }
+    if (t - last >= period) {
+      const double seconds = std::chrono::duration<double>(t - last).count();
+      const NodeCounts now = counts();
+      if (!options_.quiet) {
+        std::printf("%s\n", status_line(now, before, seconds).c_str());
+        std::fflush(stdout);
+      }
+      publish_status(now, before, seconds);
+      before = now;
+      last = t;
+    }
+  }
+  // The worker first, so the writer publishes every detection set the worker made.
+  pipeline_->stop();
+  stop_threads_.store(true);
+  reader.join();
+  writer.join();
+  if (dds_->worker && !dds_->worker->ok) {
+    std::fprintf(stderr, "mixsup-node: could not pin / raise the worker thread\n");
+  }
+  return 0;
+}
+
+}  // namespace mixsup::node

@@ -1,0 +1,97 @@
+// The node's status line and end-of-run report (host thread; these allocate).
+
+#include "report.hpp"
+
+#include <cstdio>
+#include <string>
+
+#include "mixsup/dds/point_cloud.hpp"
+#include "mixsup/node/node.hpp"
+
+namespace mixsup::node {
+
+namespace {
+
+double ms(std::uint64_t ns) {
+  return static_cast<double>(ns) * 1e-6;
+}
+
+double rate(std::uint64_t now, std::uint64_t before, double seconds) {
+  return seconds > 0.0 ? static_cast<double>(now - before) / seconds : 0.0;
+}
+
+}  // namespace
+
+std::string drops_text(const NodeCounts& c) {
+  std::string out;
+  auto add = [&](const char* what, std::uint64_t n) {
+    if (n == 0) {
+      return;
+    }
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%s%s=%llu", out.empty() ? "" : " ", what,
+                  static_cast<unsigned long long>(n));
+    out += buf;
+  };
+  for (std::size_t i = 1; i < kCloudFaults; ++i) {
+    if (c.rejected_by[i] != 0) {
+      add(dds::to_string(static_cast<dds::CloudFault>(i)), c.rejected_by[i]);
+    }
+  }
+  const runtime::QueueCounts& f = c.pipeline.base.frames;
+  add("superseded", f.dropped_superseded);
+  add("queue_full", f.dropped_queue_full);
+  add("stale", f.dropped_stale);
+  add("no_slot", f.dropped_no_slot + c.clouds_no_slot);
+  add("network_failed", c.pipeline.frames_network_failed);
+  add("publish_failed", c.publish_failed);
+  return out.empty() ? "none" : out;
+}
+
+std::string Node::status_line(const NodeCounts& now, const NodeCounts& before, double seconds) {
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "mixsup-node: in %.1f Hz, out %.1f Hz, take->publish p50 %.2f ms p99 %.2f ms, "
+                "frames %llu in / %llu out, refused %llu, drops: %s",
+                rate(now.clouds_taken, before.clouds_taken, seconds),
+                rate(now.published, before.published, seconds), ms(now.take_to_publish.p50_ns),
+                ms(now.take_to_publish.p99_ns), static_cast<unsigned long long>(now.clouds_taken),
+                static_cast<unsigned long long>(now.published),
+                static_cast<unsigned long long>(now.clouds_rejected), drops_text(now).c_str());
+  return buf;
+}
+
+std::string Node::report(const NodeCounts& c) {
+  std::string out = "pipeline (the first 2 frames are the start-up warm-up):\n";
+  out += runtime::format(c.pipeline);
+  char buf[512];
+  std::snprintf(
+      buf, sizeof buf,
+      "node: %llu clouds taken, %llu refused, %llu without a slot, %llu non-finite points "
+      "skipped; %llu DetectedObjects published (%llu objects), %llu failed\n"
+      "node: take -> publish p50 %.2f ms, p90 %.2f ms, p99 %.2f ms, max %.2f ms (%llu sets)\n"
+      "node: drops by reason: %s\n",
+      static_cast<unsigned long long>(c.clouds_taken),
+      static_cast<unsigned long long>(c.clouds_rejected),
+      static_cast<unsigned long long>(c.clouds_no_slot),
+      static_cast<unsigned long long>(c.points_non_finite),
+      static_cast<unsigned long long>(c.published),
+      static_cast<unsigned long long>(c.objects_published),
+      static_cast<unsigned long long>(c.publish_failed), ms(c.take_to_publish.p50_ns),
+      ms(c.take_to_publish.p90_ns), ms(c.take_to_publish.p99_ns), ms(c.take_to_publish.max_ns),
+      static_cast<unsigned long long>(c.take_to_publish.count), drops_text(c).c_str());
+  out += buf;
+  // One machine-readable line for scripts and tests.
+  const runtime::QueueCounts& f = c.pipeline.base.frames;
+  std::snprintf(
+      buf, sizeof buf, "node totals: taken=%llu refused=%llu dropped=%llu published=%llu\n",
+      static_cast<unsigned long long>(c.clouds_taken),
+      static_cast<unsigned long long>(c.clouds_rejected),
+      static_cast<unsigned long long>(f.dropped() + c.clouds_no_slot +
+                                      c.pipeline.frames_network_failed + c.publish_failed),
+      static_cast<unsigned long long>(c.published));
+  out += buf;
+  return out;
+}
+
+}  // namespace mixsup::node

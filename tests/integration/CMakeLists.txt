@@ -1,0 +1,19 @@
+# Processes talking over loopback DDS (issue 7): the node, replay and listen, started and
+# stopped by bash scripts. Not under the cross-compiling emulator (threads hang there) and only
+# where Cyclone DDS was found.
+if(CMAKE_CROSSCOMPILING OR NOT TARGET mixsup-node)
+  return()
+endif()
+
+set(_weights ${PROJECT_SOURCE_DIR}/runtime/node/weights/centerpoint_pillar_mixsup.mixsupw)
+set(_cyclone file://${PROJECT_SOURCE_DIR}/runtime/node/config/cyclonedds-loopback.xml)
+set(_domain 61)
+foreach(t node_rate node_malformed node_restart node_bad_weights)
+  add_test(NAME Integration.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${t}.sh)
+  set_tests_properties(Integration.${t} PROPERTIES
+    ENVIRONMENT "MIXSUP=$<TARGET_FILE:mixsup>;NODE=$<TARGET_FILE:mixsup-node>;WEIGHTS=${_weights};CYCLONEDDS_URI=${_cyclone};WORK=${CMAKE_CURRENT_BINARY_DIR}/${t};DOMAIN=${_domain}"
+    LABELS integration TIMEOUT 300)
+  math(EXPR _domain "${_domain} + 1")
+endforeach()
+# The 10 Hz test measures drops under a steady rate: alone on the machine, not beside a build.
+set_tests_properties(Integration.node_rate PROPERTIES RUN_SERIAL TRUE)

@@ -1,0 +1,332 @@
+#include "mixsup/dds/point_cloud.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "mixsup/dds/sample.hpp"
+
+#include "cloud_builder.hpp"
+
+namespace mixsup::dds {
+namespace {
+
+using testing::FieldSpec;
+using testing::make_standard_cloud;
+using testing::set_data_size;
+using testing::set_fields;
+using testing::store_value;
+
+constexpr std::uint64_t kCap = 1'000'000;
+
+std::vector<geometry::Point> some_points(std::size_t n) {
+  std::vector<geometry::Point> points(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto f = static_cast<float>(i);
+    points[i] = {0.5F * f - 3.0F, -0.25F * f, 0.125F * f + 1.0F, static_cast<float>(i % 200)};
+  }
+  return points;
+}
+
+bool same_bits(const geometry::Point& a, const geometry::Point& b) {
+  return std::memcmp(&a, &b, sizeof(a)) == 0;
+}
+
+TEST(DdsCloudLayout, ParsesTheStandardCloud) {
+  Sample<PointCloud2Msg> msg;
+  make_standard_cloud(msg.get(), some_points(10));
+  CloudLayout layout;
+  ASSERT_EQ(parse_layout(msg.get(), kCap, layout), CloudFault::none);
+  EXPECT_EQ(layout.x_offset, 0U);
+  EXPECT_EQ(layout.y_offset, 4U);
+  EXPECT_EQ(layout.z_offset, 8U);
+  EXPECT_EQ(layout.intensity_offset, 12U);
+  EXPECT_EQ(layout.intensity_type, point_field::kFloat32);
+  EXPECT_EQ(layout.points(), 10U);
+  EXPECT_FALSE(layout.swap);
+}
+
+// One crafted message per fault.
+struct FaultCase {
+  const char* what;
+  CloudFault expected;
+  void (*mutate)(PointCloud2Msg&);
+};
+
+const FaultCase kFaultCases[] = {
+    {"no fields", CloudFault::empty_fields, [](PointCloud2Msg& m) { m.fields._length = 0; }},
+    {"no z", CloudFault::missing_xyz,
+     [](PointCloud2Msg& m) {
+       set_fields(m, {{"x", 0, point_field::kFloat32}, {"y", 4, point_field::kFloat32}});
+     }},
+    {"float64 x", CloudFault::bad_xyz_type,
+     [](PointCloud2Msg& m) { m.fields._buffer[0].datatype = point_field::kFloat64; }},
+    {"x count 3", CloudFault::bad_xyz_type,
+     [](PointCloud2Msg& m) { m.fields._buffer[0].count = 3; }},
+    {"intensity datatype 9", CloudFault::bad_intensity_type,
+     [](PointCloud2Msg& m) { m.fields._buffer[3].datatype = 9; }},
+    {"intensity count 0", CloudFault::bad_intensity_type,
+     [](PointCloud2Msg& m) { m.fields._buffer[3].count = 0; }},
+    {"intensity past the step", CloudFault::field_past_point_step,
+     [](PointCloud2Msg& m) { m.fields._buffer[3].offset = 14; }},
+    {"z overlaps y", CloudFault::fields_overlap,
+     [](PointCloud2Msg& m) { m.fields._buffer[2].offset = 6; }},
+    {"point_step 0", CloudFault::zero_point_step, [](PointCloud2Msg& m) { m.point_step = 0; }},
+    {"row_step short", CloudFault::row_step_short, [](PointCloud2Msg& m) { m.row_step -= 1; }},
+    {"data short", CloudFault::data_short, [](PointCloud2Msg& m) { m.data._length -= 1; }},
+    {"too many points", CloudFault::too_many_points,
+     [](PointCloud2Msg& m) {
+       m.height = 2'000;
+       m.width = 1'000;
+     }},
+    {"size beyond a sequence", CloudFault::size_overflow,
+     [](PointCloud2Msg& m) {
+       m.width = 1U << 20;
+       m.height = 1U << 12;
+       m.row_step = 16U << 20;
+     }},
+};
+
+TEST(DdsCloudLayout, ReportsEveryFault) {
+  std::vector<bool> seen(static_cast<std::size_t>(CloudFault::size_overflow) + 1, false);
+  seen[0] = true;
+  for (const FaultCase& c : kFaultCases) {
+    Sample<PointCloud2Msg> msg;
+    make_standard_cloud(msg.get(), some_points(8));
+    c.mutate(msg.get());
+    CloudLayout layout;
+    const std::uint64_t cap =
+        c.expected == CloudFault::size_overflow ? std::numeric_limits<std::uint64_t>::max() : kCap;
+    EXPECT_EQ(parse_layout(msg.get(), cap, layout), c.expected) << c.what;
+    seen[static_cast<std::size_t>(c.expected)] = true;
+  }
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    EXPECT_TRUE(seen[i]) << "no test case for " << to_string(static_cast<CloudFault>(i));
+  }
+}
+
+TEST(DdsCloudLayout, NamesEveryFault) {
+  for (int i = 0; i <= static_cast<int>(CloudFault::size_overflow); ++i) {
+    EXPECT_STRNE(to_string(static_cast<CloudFault>(i)), "unknown");
+  }
+}
+
+TEST(DdsCloudLayout, LargestDeclaredSizeDoesNotWrap) {
+  // Every size is a product of two 32-bit fields, so it fits uint64 exactly: the largest
+  // possible row_step * height must be refused as too big for a sequence, not wrap to small.
+  Sample<PointCloud2Msg> msg;
+  make_standard_cloud(msg.get(), some_points(4));
+  msg->width = std::numeric_limits<std::uint32_t>::max() / 16;
+  msg->height = std::numeric_limits<std::uint32_t>::max();
+  msg->row_step = std::numeric_limits<std::uint32_t>::max();
+  CloudLayout layout;
+  EXPECT_EQ(parse_layout(msg.get(), std::numeric_limits<std::uint64_t>::max(), layout),
+            CloudFault::size_overflow);
+}
+
+// Big-endian, float64 intensity first, padding inside each point and after each row.
+void make_padded_big_endian(PointCloud2Msg& msg, const std::vector<geometry::Point>& points,
+                            std::uint32_t width, std::uint32_t height) {
+  set_fields(msg, {{"intensity", 0, point_field::kFloat64},
+                   {"ring", 8, point_field::kUint16},
+                   {"x", 12, point_field::kFloat32},
+                   {"y", 16, point_field::kFloat32},
+                   {"z", 24, point_field::kFloat32}});
+  msg.point_step = 32;
+  msg.width = width;
+  msg.height = height;
+  msg.row_step = width * 32 + 24;  // 24 bytes of row padding
+  msg.is_bigendian = true;
+  set_data_size(msg, msg.row_step * height);
+  for (std::uint32_t r = 0; r < height; ++r) {
+    for (std::uint32_t c = 0; c < width; ++c) {
+      const geometry::Point& p = points[r * width + c];
+      std::uint8_t* base = msg.data._buffer + r * msg.row_step + c * 32;
+      store_value(base + 0, double{p.intensity}, true);
+      store_value(base + 8, std::uint16_t{7}, true);
+      store_value(base + 12, p.x, true);
+      store_value(base + 16, p.y, true);
+      store_value(base + 24, p.z, true);
+    }
+    std::memset(msg.data._buffer + r * msg.row_step + width * 32, 0xAB, 24);
+  }
+}
+
+TEST(DdsReadPoints, BigEndianPaddedCloudGivesTheSamePoints) {
+  const auto points = some_points(12);
+  Sample<PointCloud2Msg> msg;
+  make_padded_big_endian(msg.get(), points, 4, 3);
+  CloudLayout layout;
+  ASSERT_EQ(parse_layout(msg.get(), kCap, layout), CloudFault::none);
+  EXPECT_EQ(layout.swap, !testing::host_big_endian());
+  std::vector<geometry::Point> out(12);
+  std::size_t non_finite = 99;
+  ASSERT_EQ(read_points(msg.get(), layout, out, non_finite), 12U);
+  EXPECT_EQ(non_finite, 0U);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    EXPECT_TRUE(same_bits(out[i], points[i])) << i;
+  }
+}
+
+template <class T>
+void check_intensity_type(std::uint8_t datatype, T value, float expected) {
+  Sample<PointCloud2Msg> msg;
+  set_fields(msg.get(), {{"x", 0, point_field::kFloat32},
+                         {"y", 4, point_field::kFloat32},
+                         {"z", 8, point_field::kFloat32},
+                         {"intensity", 13, datatype}});  // unaligned on purpose
+  msg->point_step = 24;
+  msg->width = 1;
+  msg->height = 1;
+  msg->row_step = 24;
+  msg->is_bigendian = testing::host_big_endian();
+  set_data_size(msg.get(), 24);
+  store_value(msg->data._buffer + 0, 1.0F, msg->is_bigendian);
+  store_value(msg->data._buffer + 4, 2.0F, msg->is_bigendian);
+  store_value(msg->data._buffer + 8, 3.0F, msg->is_bigendian);
+  store_value(msg->data._buffer + 13, value, msg->is_bigendian);
+  CloudLayout layout;
+  ASSERT_EQ(parse_layout(msg.get(), kCap, layout), CloudFault::none);
+  geometry::Point p{};
+  std::size_t non_finite = 0;
+  ASSERT_EQ(read_points(msg.get(), layout, std::span(&p, 1), non_finite), 1U);
+  EXPECT_EQ(p.x, 1.0F);
+  EXPECT_EQ(p.z, 3.0F);
+  EXPECT_EQ(p.intensity, expected) << int{datatype};
+}
+
+TEST(DdsReadPoints, IntensityOfEveryNumericType) {
+  check_intensity_type(point_field::kInt8, std::int8_t{-7}, -7.0F);
+  check_intensity_type(point_field::kUint8, std::uint8_t{200}, 200.0F);
+  check_intensity_type(point_field::kInt16, std::int16_t{-30000}, -30000.0F);
+  check_intensity_type(point_field::kUint16, std::uint16_t{65000}, 65000.0F);
+  check_intensity_type(point_field::kInt32, std::int32_t{-123456}, -123456.0F);
+  check_intensity_type(point_field::kUint32, std::uint32_t{4000000}, 4000000.0F);
+  check_intensity_type(point_field::kFloat32, 0.375F, 0.375F);
+  check_intensity_type(point_field::kFloat64, 1234.5, 1234.5F);
+  check_intensity_type(point_field::kFloat32, std::numeric_limits<float>::quiet_NaN(), 0.0F);
+}
+
+TEST(DdsReadPoints, FallbackIntensityNames) {
+  for (const char* name : {"i", "reflectivity"}) {
+    Sample<PointCloud2Msg> msg;
+    make_standard_cloud(msg.get(), some_points(3));
+    dds_free(msg->fields._buffer[3].name);
+    msg->fields._buffer[3].name = dds_string_dup(name);
+    CloudLayout layout;
+    ASSERT_EQ(parse_layout(msg.get(), kCap, layout), CloudFault::none) << name;
+    EXPECT_EQ(layout.intensity_type, point_field::kFloat32) << name;
+  }
+}
+
+TEST(DdsReadPoints, NoIntensityReadsZero) {
+  auto points = some_points(5);
+  Sample<PointCloud2Msg> msg;
+  make_standard_cloud(msg.get(), points);
+  msg->fields._length = 3;
+  CloudLayout layout;
+  ASSERT_EQ(parse_layout(msg.get(), kCap, layout), CloudFault::none);
+  EXPECT_EQ(layout.intensity_type, 0);
+  std::vector<geometry::Point> out(5);
+  std::size_t non_finite = 0;
+  ASSERT_EQ(read_points(msg.get(), layout, out, non_finite), 5U);
+  for (std::size_t i = 0; i < 5; ++i) {
+    EXPECT_EQ(out[i].x, points[i].x);
+    EXPECT_EQ(out[i].intensity, 0.0F);
+  }
+}
+
+TEST(DdsReadPoints, SkipsAndCountsNonFinitePoints) {
+  auto points = some_points(6);
+  points[1].x = std::numeric_limits<float>::quiet_NaN();
+  points[3].y = std::numeric_limits<float>::infinity();
+  points[4].z = -std::numeric_limits<float>::infinity();
+  Sample<PointCloud2Msg> msg;
+  make_standard_cloud(msg.get(), points);
+  CloudLayout layout;
+  ASSERT_EQ(parse_layout(msg.get(), kCap, layout), CloudFault::none);
+  std::vector<geometry::Point> out(6);
+  std::size_t non_finite = 0;
+  ASSERT_EQ(read_points(msg.get(), layout, out, non_finite), 3U);
+  EXPECT_EQ(non_finite, 3U);
+  EXPECT_TRUE(same_bits(out[0], points[0]));
+  EXPECT_TRUE(same_bits(out[1], points[2]));
+  EXPECT_TRUE(same_bits(out[2], points[5]));
+}
+
+TEST(DdsReadPoints, TruncatesToTheOutputAndSaysHowManyThereWere) {
+  const auto points = some_points(100);
+  Sample<PointCloud2Msg> msg;
+  make_standard_cloud(msg.get(), points);
+  CloudLayout layout;
+  ASSERT_EQ(parse_layout(msg.get(), kCap, layout), CloudFault::none);
+  std::vector<geometry::Point> out(30, geometry::Point{-1, -1, -1, -1});
+  std::size_t non_finite = 0;
+  EXPECT_EQ(read_points(msg.get(), layout, out, non_finite), 100U);
+  for (std::size_t i = 0; i < 30; ++i) {
+    EXPECT_TRUE(same_bits(out[i], points[i]));
+  }
+}
+
+TEST(DdsReadPoints, EmptyCloudIsFine) {
+  Sample<PointCloud2Msg> msg;
+  make_standard_cloud(msg.get(), {});
+  CloudLayout layout;
+  ASSERT_EQ(parse_layout(msg.get(), kCap, layout), CloudFault::none);
+  std::size_t non_finite = 0;
+  EXPECT_EQ(read_points(msg.get(), layout, {}, non_finite), 0U);
+}
+
+TEST(DdsFillCloud, RoundTripsBitForBit) {
+  auto points = some_points(1000);
+  points[17].intensity = -0.0F;
+  points[18].x = std::numeric_limits<float>::denorm_min();
+  Sample<PointCloud2Msg> msg;
+  ASSERT_TRUE(reserve_point_cloud(msg.get(), 1000));
+  const std::uint8_t* data = msg->data._buffer;
+  ASSERT_EQ(fill_cloud(points, -1'500'000'000, "lidar_top", msg.get()), 1000U);
+  EXPECT_EQ(msg->data._buffer, data);  // filled in place
+  EXPECT_STREQ(msg->header.frame_id, "lidar_top");
+  EXPECT_EQ(msg->header.stamp.sec, -2);
+  EXPECT_EQ(msg->header.stamp.nanosec, 500'000'000U);
+  EXPECT_EQ(msg->row_step, 16'000U);
+  EXPECT_TRUE(msg->is_dense);
+  CloudLayout layout;
+  ASSERT_EQ(parse_layout(msg.get(), kCap, layout), CloudFault::none);
+  std::vector<geometry::Point> out(1000);
+  std::size_t non_finite = 0;
+  ASSERT_EQ(read_points(msg.get(), layout, out, non_finite), 1000U);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    ASSERT_TRUE(same_bits(out[i], points[i])) << i;
+  }
+}
+
+TEST(DdsFillCloud, TruncatesToCapacityAndLongFrameIds) {
+  const auto points = some_points(50);
+  Sample<PointCloud2Msg> msg;
+  ASSERT_TRUE(reserve_point_cloud(msg.get(), 20));
+  const std::string long_id(100, 'f');
+  EXPECT_EQ(fill_cloud(points, 0, long_id.c_str(), msg.get()), 20U);
+  EXPECT_EQ(msg->width, 20U);
+  EXPECT_EQ(msg->data._length, 320U);
+  EXPECT_EQ(std::strlen(msg->header.frame_id), kFrameIdCapacity - 1);
+}
+
+TEST(DdsFillCloud, RefusesWhatASequenceCannotHold) {
+  Sample<PointCloud2Msg> msg;
+  EXPECT_FALSE(reserve_point_cloud(msg.get(), 1U << 28));
+}
+
+TEST(DdsFillCloud, UnpreparedMessageGetsNoPoints) {
+  const auto points = some_points(5);
+  Sample<PointCloud2Msg> msg;  // nothing reserved: nothing may be written
+  EXPECT_EQ(fill_cloud(points, 0, "x", msg.get()), 0U);
+  EXPECT_EQ(msg->width, 0U);
+}
+
+}  // namespace
+}  // namespace mixsup::dds
