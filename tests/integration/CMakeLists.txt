@@ -8,10 +8,16 @@ endif()
 set(_weights ${PROJECT_SOURCE_DIR}/runtime/node/weights/centerpoint_pillar_mixsup.mixsupw)
 set(_cyclone file://${PROJECT_SOURCE_DIR}/runtime/node/config/cyclonedds-loopback.xml)
 set(_domain 61)
+# Sanitized builds run the network several times slower: there the rate test checks the
+# accounting (received = published - counted drops) but not drops = 0.
+set(_sanitized 0)
+if(MIXSUP_SANITIZE)
+  set(_sanitized 1)
+endif()
 foreach(t node_rate node_malformed node_restart node_bad_weights)
   add_test(NAME Integration.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${t}.sh)
   set_tests_properties(Integration.${t} PROPERTIES
-    ENVIRONMENT "MIXSUP=$<TARGET_FILE:mixsup>;NODE=$<TARGET_FILE:mixsup-node>;WEIGHTS=${_weights};CYCLONEDDS_URI=${_cyclone};WORK=${CMAKE_CURRENT_BINARY_DIR}/${t};DOMAIN=${_domain}"
+    ENVIRONMENT "MIXSUP=$<TARGET_FILE:mixsup>;NODE=$<TARGET_FILE:mixsup-node>;WEIGHTS=${_weights};CYCLONEDDS_URI=${_cyclone};WORK=${CMAKE_CURRENT_BINARY_DIR}/${t};DOMAIN=${_domain};SANITIZED=${_sanitized}"
     LABELS integration TIMEOUT 300)
   math(EXPR _domain "${_domain} + 1")
 endforeach()

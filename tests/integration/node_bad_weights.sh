@@ -13,6 +13,10 @@ head -c 100 /dev/urandom > "$WORK/noise.mixsupw"
 check_refusal "$WORK/noise.mixsupw" 'cannot load weights'
 head -c 4096 "$WEIGHTS" > "$WORK/truncated.mixsupw"
 check_refusal "$WORK/truncated.mixsupw" 'cannot load weights'
+# The options file is read: its weights entry is the file refused.
+printf 'weights = "%s"\ndomain = %s\n' "$WORK/from_config.mixsupw" "$DOMAIN" > "$WORK/node.toml"
+rc=0; "$NODE" --config "$WORK/node.toml" > /dev/null 2> "$WORK/err" || rc=$?
+[ "$rc" -ne 0 ] && grep -q 'from_config.mixsupw' "$WORK/err" || fail "--config: $(cat "$WORK/err")"
 rc=0; "$NODE" > /dev/null 2>&1 || rc=$?
 [ "$rc" -ne 0 ] || fail "no --weights: exit status 0"
 "$NODE" --help | grep -q -- '--weights' || fail "--help does not list --weights"

@@ -24,5 +24,10 @@ taken=$(field "$totals" taken)
 [ "$taken" -eq "$published" ] || fail "the node took $taken of $published clouds (lost on loopback)"
 [ "$received" -eq $((published - dropped - refused)) ] ||
   fail "received $received != published $published - dropped $dropped - refused $refused"
-[ "$dropped" -eq 0 ] || fail "$dropped frames dropped at 10 Hz ($(grep 'drops by reason' "$WORK/node.out"))"
-echo "PASS: $published published, $received received, 0 dropped"
+if [ "${SANITIZED:-0}" = 1 ]; then
+  echo "sanitized build: $dropped dropped ($(grep 'drops by reason' "$WORK/node.out")), not required to be 0"
+else
+  [ "$dropped" -eq 0 ] || fail "$dropped frames dropped at 10 Hz ($(grep 'drops by reason' "$WORK/node.out"))"
+fi
+grep -E '^(end_to_end|network) ' "$WORK/node.out" || true
+echo "PASS: $published published, $received received, $dropped dropped"

@@ -175,6 +175,11 @@ void run_replay(const ReplayArgs& a) {
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // Deleting the writer right after the last write can cut that cloud's fragments off on the
+  // way out (best effort: nothing resends them). Linger one period, at least 200 ms.
+  std::this_thread::sleep_for(
+      std::max(period, std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                           std::chrono::milliseconds(200))));
   std::printf(
       "replay: published %zu clouds (%zu valid, %zu malformed, %zu write errors) in "
       "%.1f s, %.2f Hz\n",

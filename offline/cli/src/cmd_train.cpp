@@ -58,6 +58,12 @@ void run_train(TrainArgs& a) {
   const train::TrainingData data = train::load_training_data(
       a.data, set, [&](std::size_t done, std::size_t) { load.update(done); }, o.threads);
   load.finish();
+  if (data.unannotated_frames > 0) {
+    std::fprintf(stderr,
+                 "train: %zu of %zu frames were never annotated (objects, no label) and are left "
+                 "out; training on %zu\n",
+                 data.unannotated_frames, set.frames.size(), data.samples.size());
+  }
   std::fprintf(stderr, "train: %zu box labels, %zu cluster labels, %zu in the paste database\n",
                data.box_labels, data.cluster_labels, data.database.size());
   std::filesystem::create_directories(o.out_dir);

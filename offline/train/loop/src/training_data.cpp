@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <exception>
+#include <iterator>
 #include <thread>
+#include <vector>
 
 #include "mixsup/kitti/dataset.hpp"
 #include "mixsup/train/error.hpp"
@@ -32,6 +34,26 @@ void add_to_database(std::span<const io::Frame> frames, const labels::LabelSet& 
   }
 }
 
+// A frame with labellable objects but not one label was never annotated (frame_share leaves
+// 90 % of the frames so): training on it would teach "background" where objects are. Frames
+// without objects, and frames whose every cluster came out empty, still count as annotated.
+bool annotated(const labels::FrameLabels& f) {
+  return f.num_objects == 0 || !f.boxes.empty() || !f.clusters.empty() ||
+         !f.dropped_clusters.empty();
+}
+
+bool all_annotated(const labels::LabelSet& set) {
+  return std::all_of(set.frames.begin(), set.frames.end(), annotated);
+}
+
+labels::LabelSet annotated_only(const labels::LabelSet& set) {
+  labels::LabelSet out;
+  out.dataset = set.dataset;
+  out.config = set.config;
+  std::copy_if(set.frames.begin(), set.frames.end(), std::back_inserter(out.frames), annotated);
+  return out;
+}
+
 void count_labels(TrainingData& data) {
   for (const Sample& s : data.samples) {
     data.box_labels += s.boxes.size();
@@ -43,6 +65,17 @@ void count_labels(TrainingData& data) {
 
 TrainingData make_training_data(std::span<const io::Frame> frames, const labels::LabelSet& set) {
   labels::check_fits(frames, set);
+  if (!all_annotated(set)) {
+    std::vector<io::Frame> kept;
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      if (annotated(set.frames[i])) {
+        kept.push_back(frames[i]);
+      }
+    }
+    TrainingData data = make_training_data(kept, annotated_only(set));
+    data.unannotated_frames = frames.size() - kept.size();
+    return data;
+  }
   TrainingData data;
   for (std::size_t i = 0; i < frames.size(); ++i) {
     data.samples.push_back(make_sample(frames[i], set.frames[i]));
@@ -54,6 +87,11 @@ TrainingData make_training_data(std::span<const io::Frame> frames, const labels:
 
 TrainingData load_training_data(const std::filesystem::path& dataset, const labels::LabelSet& set,
                                 const LoadProgress& progress, int threads) {
+  if (!all_annotated(set)) {
+    TrainingData data = load_training_data(dataset, annotated_only(set), progress, threads);
+    data.unannotated_frames = set.frames.size() - data.samples.size();
+    return data;
+  }
   TrainingData data;
   const std::size_t n = set.frames.size();
   data.samples.resize(n);

@@ -90,6 +90,30 @@ std::string bytes(const fs::path& p) {
   return s.str();
 }
 
+TEST(TrainingData, LeavesOutFramesThatWereNeverAnnotated) {
+  const Data& d = data();
+  labels::LabelConfig lc;
+  lc.mode = labels::BudgetMode::frame_share;
+  lc.share = 0.5;
+  lc.seed = 3;
+  const labels::LabelSet set = labels::make_label_set(d.frames, lc);
+  std::size_t chosen = 0;
+  for (const labels::FrameLabels& f : set.frames) {
+    chosen += f.boxes.empty() ? 0 : 1;
+  }
+  ASSERT_GT(chosen, 0U);
+  ASSERT_LT(chosen, d.frames.size());  // the control: some frames hold objects but no label
+  const TrainingData t = make_training_data(d.frames, set);
+  EXPECT_EQ(t.samples.size(), chosen);
+  EXPECT_EQ(t.unannotated_frames, d.frames.size() - chosen);
+  for (const Sample& s : t.samples) {
+    EXPECT_FALSE(s.boxes.empty());
+  }
+  // Every frame of a full-box set is annotated: nothing is left out.
+  EXPECT_EQ(d.training.samples.size(), d.frames.size());
+  EXPECT_EQ(d.training.unannotated_frames, 0U);
+}
+
 TEST(TrainLoop, StoppedAndResumedRunEqualsAStraightRun) {
   const fs::path straight = fresh_dir("straight");
   const TrainResult a = train_detector(options(straight), data().training);

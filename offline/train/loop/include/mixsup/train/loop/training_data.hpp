@@ -19,6 +19,8 @@ struct TrainingData {
   GtDatabase database;
   std::size_t box_labels = 0;
   std::size_t cluster_labels = 0;
+  // Frames of the label set left out: objects but not one label (never annotated).
+  std::size_t unannotated_frames = 0;
 };
 
 // Called after each chunk of frames with (frames loaded, total).
@@ -26,8 +28,9 @@ using LoadProgress = std::function<void(std::size_t, std::size_t)>;
 
 // Reads every frame the label set names from the KITTI-layout folder `dataset` (2 threads, in
 // chunks so at most a chunk of full frames is in memory at once) and builds the samples and the
-// database. Throws what the readers throw (file and line), and TrainError when the label set
-// does not fit the frames.
+// database. Frames the label set never annotated (objects, not one label: frame_share's
+// unchosen frames) are left out and counted. Throws what the readers throw (file and line), and
+// TrainError when the label set does not fit the frames.
 [[nodiscard]] TrainingData load_training_data(const std::filesystem::path& dataset,
                                               const labels::LabelSet& set,
                                               const LoadProgress& progress = {}, int threads = 2);
