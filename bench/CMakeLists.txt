@@ -20,3 +20,14 @@ if(TARGET mixsup::dds)
                     DEPS mixsup::dds mixsup_bench_table)
   target_compile_definitions(dds_latency_bench PRIVATE MIXSUP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+# The PyTorch peer's mixsup side (bench/torch_peer/README.md): dumps the network's inputs and
+# outputs for torch_peer.py and times the network alone.
+if(NOT TARGET CLI11::CLI11)
+  find_package(CLI11 REQUIRED)
+endif()
+if(NOT TARGET nlohmann_json::nlohmann_json)
+  find_package(nlohmann_json 3 REQUIRED)
+endif()
+mixsup_executable(torch_peer_io ROOM bench SOURCES torch_peer/dump_and_time.cpp
+                  DEPS mixsup::detectors mixsup::model mixsup::sim CLI11::CLI11
+                       nlohmann_json::nlohmann_json)
