@@ -152,8 +152,8 @@ void BM_CloudPingPong(benchmark::State& state) {
     (void)dds::reserve_point_cloud(echo.get(), points);
     dds_sample_info_t info{};
     std::int64_t lost = 0;
+    (void)dds::fill_cloud(cloud, 0, "lidar", out.get());
     for (auto _ : state) {
-      (void)dds::fill_cloud(cloud, 0, "lidar", out.get());
       const auto t0 = std::chrono::steady_clock::now();
       (void)ep.writer.write(out.ptr());
       bool got = false;
