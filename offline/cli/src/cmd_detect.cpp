@@ -12,12 +12,11 @@
 
 #include "mixsup/detectors/inference.hpp"
 #include "mixsup/kitti/dataset.hpp"
-#include "mixsup/kitti/image.hpp"
-#include "mixsup/kitti/label.hpp"
 #include "mixsup/model/detector_file.hpp"
 
 #include "commands.hpp"
 #include "progress.hpp"
+#include "result_file.hpp"
 
 namespace mixsup::cli {
 namespace {
@@ -66,21 +65,7 @@ void run_detect(const DetectArgs& a) {
       throw std::runtime_error("frame " + ids[i] +
                                ": inference failed: " + std::string(nn::describe(r.status)));
     }
-    frame.objects.clear();
-    for (const detectors::Detection& d : r.detections) {
-      io::Object o;
-      o.type = io::object_type(static_cast<io::ObjectClass>(d.cls));
-      o.box = d.box;
-      o.score = d.score;
-      o.occlusion = 0;
-      frame.objects.push_back(o);
-    }
-    const io::Calib calib = frame.calib.value_or(io::Calib{});
-    if (frame.calib) {
-      kitti::fill_image_fields(frame);  // KITTI's evaluator scores nothing without 2-D boxes
-    }
-    kitti::write_label_file(std::filesystem::path(a.out) / (ids[i] + ".txt"), frame.objects, calib,
-                            {.with_score = true});
+    write_result_file(std::filesystem::path(a.out) / (ids[i] + ".txt"), frame, r.detections);
     total += frame.objects.size();
     progress.update(i + 1);
   }

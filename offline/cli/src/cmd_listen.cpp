@@ -19,11 +19,10 @@
 #include "mixsup/dds/sample.hpp"
 #include "mixsup/dds/time.hpp"
 #include "mixsup/kitti/dataset.hpp"
-#include "mixsup/kitti/image.hpp"
-#include "mixsup/kitti/label.hpp"
 
 #include "commands.hpp"
 #include "dds_common.hpp"
+#include "result_file.hpp"
 
 namespace mixsup::cli {
 
@@ -71,12 +70,12 @@ std::map<std::int64_t, std::string> read_manifest(const std::string& path) {
   std::size_t n = 0;
   while (std::getline(in, line)) {
     ++n;
-    std::int64_t stamp = 0;
+    long long stamp = 0;
     char id[64] = {};
-    if (std::sscanf(line.c_str(), "%lld %63s", reinterpret_cast<long long*>(&stamp), id) != 2) {
+    if (std::sscanf(line.c_str(), "%lld %63s", &stamp, id) != 2) {
       throw std::runtime_error(path + ":" + std::to_string(n) + ": expected 'stamp frame_id'");
     }
-    m[stamp] = id;
+    m[static_cast<std::int64_t>(stamp)] = id;
   }
   return m;
 }
@@ -105,21 +104,7 @@ void write_results(const ListenArgs& a, const std::vector<Received>& got) {
     if (!a.data.empty()) {
       frame = kitti::read_frame(a.data, id);
     }
-    frame.objects.clear();
-    for (const detectors::Detection& d : got[i].detections) {
-      io::Object o;
-      o.type = io::object_type(static_cast<io::ObjectClass>(d.cls));
-      o.box = d.box;
-      o.score = d.score;
-      o.occlusion = 0;
-      frame.objects.push_back(o);
-    }
-    const io::Calib calib = frame.calib.value_or(io::Calib{});
-    if (frame.calib) {
-      kitti::fill_image_fields(frame);
-    }
-    kitti::write_label_file(std::filesystem::path(a.out) / (id + ".txt"), frame.objects, calib,
-                            {.with_score = true});
+    write_result_file(std::filesystem::path(a.out) / (id + ".txt"), frame, got[i].detections);
     ++written;
   }
   std::printf("listen: wrote %zu result files to %s", written, a.out.c_str());

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -54,10 +55,20 @@ void run_train(TrainArgs& a) {
   }
   const labels::LabelSet set = labels::read_label_set(a.labels);
   std::fprintf(stderr, "train: loading %zu frames of %s\n", set.frames.size(), a.data.c_str());
-  Progress load("load", set.frames.size());
+  // Sized by the loader's count: frames that were never annotated are not read.
+  std::optional<Progress> load;
   const train::TrainingData data = train::load_training_data(
-      a.data, set, [&](std::size_t done, std::size_t) { load.update(done); }, o.threads);
-  load.finish();
+      a.data, set,
+      [&](std::size_t done, std::size_t total) {
+        if (!load) {
+          load.emplace("load", total);
+        }
+        load->update(done);
+      },
+      o.threads);
+  if (load) {
+    load->finish();
+  }
   if (data.unannotated_frames > 0) {
     std::fprintf(stderr,
                  "train: %zu of %zu frames were never annotated (objects, no label) and are left "

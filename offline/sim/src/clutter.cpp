@@ -121,6 +121,35 @@ Parts build_clutter(Clutter kind, Rng& rng) {
                                colour(rng, 0.2, 0.6), kClutter));
       break;
     }
+    case Clutter::statue: {
+      // A standing figure of a pedestrian's shape on a plinth: only its height above the
+      // ground and its stillness tell it apart.
+      const double plinth = rng.uniform(0.15, 0.7);
+      const double side = rng.uniform(0.5, 0.8);
+      const Material stone = colour(rng, 0.2, 0.5);
+      parts.push_back(
+          make_box(pose_at({0.0, 0.0, plinth / 2.0}), {side, side, plinth}, stone, kClutter));
+      const Eigen::Isometry3d up = pose_at({0.0, 0.0, plinth});
+      for (Primitive p : build_pedestrian(rng)) {
+        p.point_class = kClutter;
+        p.material = stone;
+        parts.push_back(transformed(p, up));
+      }
+      break;
+    }
+    case Clutter::bicycles: {
+      const int n = rng.bernoulli(0.5) ? 1 : rng.uniform_int(2, 4);
+      for (int i = 0; i < n; ++i) {
+        // Side by side as at a rack, each facing either way.
+        const Eigen::Isometry3d at = pose_at({0.0, (i - 0.5 * (n - 1)) * 0.75, 0.0},
+                                             rng.bernoulli(0.5) ? 0.0 : std::numbers::pi);
+        for (const Primitive& p :
+             build_bicycle(rng, rng.normal_clamped(1.0, 0.06, 0.86, 1.15), kClutter).parts) {
+          parts.push_back(transformed(p, at));
+        }
+      }
+      break;
+    }
     case Clutter::van:
       return van(rng);
     case Clutter::truck:

@@ -181,38 +181,48 @@ Parts build_pedestrian(Rng& rng) {
   return parts;
 }
 
-Parts build_cyclist(Rng& rng) {
-  constexpr auto kCls = io::PointClass::cyclist;
-  // KITTI Cyclist statistics: l 1.76 / 0.18, w 0.60 / 0.12, h 1.74 / 0.09.
-  const double s = rng.normal_clamped(1.0, 0.06, 0.86, 1.15);
+Bicycle build_bicycle(Rng& rng, double s, io::PointClass cls) {
   const Material frame{static_cast<float>(rng.uniform(0.3, 0.75)), 0.0F};
   const Material spokes{0.2F, 0.55F};  // a wheel is mostly air: many rays pass through
-  const Material rider{static_cast<float>(rng.uniform(0.12, 0.6)), 0.0F};
-  const Material skin{0.35F, 0.0F};
   const double r = 0.34 * s;
   const double base = 1.06 * s;
   const Vector3d rear(-base / 2.0, 0.0, r);
   const Vector3d front(base / 2.0, 0.0, r);
-  const Vector3d bb(0.0, 0.0, 0.29 * s);
-  const Vector3d seat(-0.22 * s, 0.0, 0.92 * s);
   const Vector3d head_top(0.42 * s, 0.0, 0.86 * s);
   const Vector3d head_bottom(0.46 * s, 0.0, 0.64 * s);
-  const double bar_w = std::clamp(rng.normal(0.58, 0.05), 0.45, 0.7);
-  const Vector3d bar(0.4 * s, 0.0, 1.0 * s);
-
-  Parts parts;
-  parts.push_back(wheel(rear, r, 0.05, spokes, kCls));
-  parts.push_back(wheel(front, r, 0.05, spokes, kCls));
-  parts.push_back(rod(bb, seat, 0.04, frame, kCls));
-  parts.push_back(rod(seat + Vector3d(0.02, 0.0, -0.08 * s), head_top, 0.04, frame, kCls));
-  parts.push_back(rod(bb, head_bottom, 0.045, frame, kCls));
-  parts.push_back(rod(head_top, front, 0.035, frame, kCls));
-  parts.push_back(rod(rear, bb, 0.03, frame, kCls));
-  parts.push_back(rod(rear, seat + Vector3d(0.03, 0.0, -0.1 * s), 0.03, frame, kCls));
-  parts.push_back(rod(head_top, bar, 0.035, frame, kCls));
-  parts.push_back(make_box(pose_at(bar), {0.04, bar_w, 0.035}, frame, kCls));
+  Bicycle b;
+  b.bb = Vector3d(0.0, 0.0, 0.29 * s);
+  b.seat = Vector3d(-0.22 * s, 0.0, 0.92 * s);
+  b.bar = Vector3d(0.4 * s, 0.0, 1.0 * s);
+  b.bar_w = std::clamp(rng.normal(0.58, 0.05), 0.45, 0.7);
+  Parts& parts = b.parts;
+  parts.push_back(wheel(rear, r, 0.05, spokes, cls));
+  parts.push_back(wheel(front, r, 0.05, spokes, cls));
+  parts.push_back(rod(b.bb, b.seat, 0.04, frame, cls));
+  parts.push_back(rod(b.seat + Vector3d(0.02, 0.0, -0.08 * s), head_top, 0.04, frame, cls));
+  parts.push_back(rod(b.bb, head_bottom, 0.045, frame, cls));
+  parts.push_back(rod(head_top, front, 0.035, frame, cls));
+  parts.push_back(rod(rear, b.bb, 0.03, frame, cls));
+  parts.push_back(rod(rear, b.seat + Vector3d(0.03, 0.0, -0.1 * s), 0.03, frame, cls));
+  parts.push_back(rod(head_top, b.bar, 0.035, frame, cls));
+  parts.push_back(make_box(pose_at(b.bar), {0.04, b.bar_w, 0.035}, frame, cls));
   parts.push_back(
-      make_box(pose_at(seat + Vector3d(0.0, 0.0, 0.03)), {0.26, 0.14, 0.06}, {0.1F, 0.0F}, kCls));
+      make_box(pose_at(b.seat + Vector3d(0.0, 0.0, 0.03)), {0.26, 0.14, 0.06}, {0.1F, 0.0F}, cls));
+  return b;
+}
+
+Parts build_cyclist(Rng& rng) {
+  constexpr auto kCls = io::PointClass::cyclist;
+  // KITTI Cyclist statistics: l 1.76 / 0.18, w 0.60 / 0.12, h 1.74 / 0.09.
+  const double s = rng.normal_clamped(1.0, 0.06, 0.86, 1.15);
+  Bicycle bike = build_bicycle(rng, s, kCls);
+  const Material rider{static_cast<float>(rng.uniform(0.12, 0.6)), 0.0F};
+  const Material skin{0.35F, 0.0F};
+  const Vector3d& bb = bike.bb;
+  const Vector3d& seat = bike.seat;
+  const Vector3d& bar = bike.bar;
+  const double bar_w = bike.bar_w;
+  Parts parts = std::move(bike.parts);
 
   const double lean = rng.uniform(0.35, 0.85);  // from upright to racing
   const Vector3d hip = seat + Vector3d(0.0, 0.0, 0.08 * s);

@@ -29,13 +29,38 @@ using Parts = std::vector<Primitive>;
 [[nodiscard]] Parts build_pedestrian(Rng& rng);
 [[nodiscard]] Parts build_cyclist(Rng& rng);
 
+// A bicycle of scale s (1: KITTI's mean cyclist) and where a rider's body meets it. Without a
+// rider it is clutter: KITTI labels only ridden bicycles as cyclists.
+struct Bicycle {
+  Parts parts;
+  Eigen::Vector3d bb;    // bottom bracket (the pedals' axis)
+  Eigen::Vector3d seat;  // top of the seat post
+  Eigen::Vector3d bar;   // handlebar centre
+  double bar_w = 0.58;
+};
+[[nodiscard]] Bicycle build_bicycle(Rng& rng, double s, io::PointClass cls);
+
 // Background that looks like the classes at LiDAR resolution.
-enum class Clutter { bin, bollard, mailbox, hydrant, bench, ticket_machine, van, truck };
-inline constexpr Clutter kPedestrianSized[] = {Clutter::bin, Clutter::bollard, Clutter::mailbox,
-                                               Clutter::hydrant, Clutter::ticket_machine};
-inline constexpr Clutter kStreetClutter[] = {Clutter::bin,     Clutter::bollard,
-                                             Clutter::mailbox, Clutter::hydrant,
-                                             Clutter::bench,   Clutter::ticket_machine};
+// statue: a human figure on a plinth (a pedestrian look-alike); bicycles: one to four parked
+// bicycles side by side (cyclist look-alikes).
+enum class Clutter {
+  bin,
+  bollard,
+  mailbox,
+  hydrant,
+  bench,
+  ticket_machine,
+  statue,
+  bicycles,
+  van,
+  truck
+};
+inline constexpr Clutter kPedestrianSized[] = {
+    Clutter::bin,     Clutter::bollard,        Clutter::mailbox,
+    Clutter::hydrant, Clutter::ticket_machine, Clutter::statue};
+inline constexpr Clutter kStreetClutter[] = {
+    Clutter::bin,   Clutter::bollard,        Clutter::mailbox, Clutter::hydrant,
+    Clutter::bench, Clutter::ticket_machine, Clutter::statue,  Clutter::bicycles};
 [[nodiscard]] Parts build_clutter(Clutter kind, Rng& rng);
 
 // Static background.

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numbers>
 #include <optional>
+#include <span>
 
 #include "mixsup/geometry/footprint.hpp"
 #include "mixsup/sim/rng.hpp"
@@ -353,6 +354,27 @@ void place_vans(World& w, const std::vector<RoadFrame>& roads, int n) {
   }
 }
 
+// One of kinds (pedestrian-sized things near a pedestrian, parked bicycles near a cyclist).
+void lookalike_near(World& w, const Spot& s, std::span<const Clutter> kinds) {
+  Rng& rng = w.rng();
+  const Clutter kind =
+      kinds[static_cast<std::size_t>(rng.uniform_int(0, static_cast<int>(kinds.size()) - 1))];
+  const Parts parts = detail::build_clutter(kind, rng);
+  for (int t = 0; t < 8; ++t) {
+    // Beside or behind the object as seen from the sensor: a look-alike should confuse the
+    // classifier, not hide the object.
+    const double a = std::atan2(-s.y, -s.x) + rng.uniform(kPi / 3.0, 5.0 * kPi / 3.0);
+    const double d = rng.uniform(0.8, 2.5);
+    const double x = s.x + d * std::cos(a);
+    const double y = s.y + d * std::sin(a);
+    if (surface_at(w.scene().ground, static_cast<float>(x), static_cast<float>(y)) !=
+            Surface::road &&
+        w.try_background(parts, x, y, rng.uniform(-kPi, kPi), 0.1)) {
+      return;
+    }
+  }
+}
+
 void place_cyclists(World& w, const ScenePreset& preset, const std::vector<RoadFrame>& roads,
                     int n) {
   Rng& rng = w.rng();
@@ -376,28 +398,12 @@ void place_cyclists(World& w, const ScenePreset& preset, const std::vector<RoadF
                  rf.yaw(1) + side * kPi / 2.0 + rng.normal(0.0, 0.3));
       }
       if (w.try_object(io::ObjectType::cyclist, bike, s.x, s.y, s.yaw, preset.object_range)) {
+        if (rng.bernoulli(preset.lookalike_probability)) {
+          constexpr Clutter kParked[] = {Clutter::bicycles};
+          lookalike_near(w, s, kParked);
+        }
         break;
       }
-    }
-  }
-}
-
-void lookalike_near(World& w, const Spot& s) {
-  Rng& rng = w.rng();
-  const Clutter kind =
-      detail::kPedestrianSized[rng.uniform_int(0, std::size(detail::kPedestrianSized) - 1)];
-  const Parts parts = detail::build_clutter(kind, rng);
-  for (int t = 0; t < 8; ++t) {
-    // Beside or behind the object as seen from the sensor: a look-alike should confuse the
-    // classifier, not hide the object.
-    const double a = std::atan2(-s.y, -s.x) + rng.uniform(kPi / 3.0, 5.0 * kPi / 3.0);
-    const double d = rng.uniform(0.8, 2.5);
-    const double x = s.x + d * std::cos(a);
-    const double y = s.y + d * std::sin(a);
-    if (surface_at(w.scene().ground, static_cast<float>(x), static_cast<float>(y)) !=
-            Surface::road &&
-        w.try_background(parts, x, y, rng.uniform(-kPi, kPi), 0.1)) {
-      return;
     }
   }
 }
@@ -437,7 +443,7 @@ void place_pedestrians(World& w, const ScenePreset& preset, const std::vector<Ro
       continue;
     }
     if (rng.bernoulli(preset.lookalike_probability)) {
-      lookalike_near(w, *at);
+      lookalike_near(w, *at, detail::kPedestrianSized);
     }
     if (placed < n && rng.bernoulli(preset.group_probability)) {  // walking side by side
       const Parts friend_parts = detail::build_pedestrian(rng);

@@ -1,6 +1,7 @@
 #include "mixsup/sim/scene.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
@@ -153,6 +154,47 @@ TEST(SceneTest, ObjectsStandOnTheGroundWithoutOverlapAndWithKittiSizes) {
   EXPECT_NEAR(car_w / cars, 1.62, 0.1);
   EXPECT_NEAR(ped_h / peds, 1.73, 0.1);
   EXPECT_NEAR(cyc_l / cycs, 1.76, 0.15);
+}
+
+// Cyclists with and without their look-alikes (parked bicycles off the road beside them): with
+// no other clutter and no pedestrians, clutter near a cyclist can only be its look-alike.
+int cyclists_with_clutter_beside(double lookalike_probability, int& cyclists) {
+  ScenePreset p = preset("default");
+  p.pedestrians = {0, 0};
+  p.parked_vans = {0, 0};
+  p.clutter_per_100m = 0.0;
+  p.cyclists = {3, 3};
+  p.lookalike_probability = lookalike_probability;
+  int with = 0;
+  cyclists = 0;
+  for (std::uint64_t seed = 30; seed < 40; ++seed) {
+    const Scene scene = make_scene(p, seed);
+    for (const SceneObject& o : scene.objects) {
+      if (o.type != io::ObjectType::cyclist) {
+        continue;
+      }
+      ++cyclists;
+      const bool beside =
+          std::any_of(scene.primitives.begin(), scene.primitives.end(), [&](const Primitive& q) {
+            const float x = 0.5F * (q.lo.x() + q.hi.x());
+            const float y = 0.5F * (q.lo.y() + q.hi.y());
+            return q.instance < 0 && q.point_class == io::PointClass::clutter &&
+                   std::hypot(x - o.box.x, y - o.box.y) < 4.0F && q.hi.z() - q.lo.z() < 1.3F;
+          });
+      with += beside ? 1 : 0;
+    }
+  }
+  return with;
+}
+
+TEST(SceneTest, CyclistsGetParkedBicyclesAsLookAlikes) {
+  int cyclists = 0;
+  const int always = cyclists_with_clutter_beside(1.0, cyclists);
+  ASSERT_GT(cyclists, 20);
+  // Most cyclists ride near the kerb, so a look-alike often finds no free spot off the road in
+  // its 8 tries (19 of 30 found one when this was written).
+  EXPECT_GT(always, cyclists / 2) << always << " of " << cyclists;
+  EXPECT_EQ(cyclists_with_clutter_beside(0.0, cyclists), 0);
 }
 
 TEST(SceneTest, SameSeedSameSceneOtherSeedOtherScene) {
