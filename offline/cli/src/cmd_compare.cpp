@@ -30,6 +30,7 @@ struct CompareArgs {
   std::vector<std::string> runs;
   std::string markdown;
   std::string json;
+  bool loose = false;
 };
 
 struct Run {
@@ -60,12 +61,21 @@ void run_compare(const CompareArgs& a) {
     grid = model.config.grid;
   }
   const eval::GroundTruth gt = eval::load_ground_truth(a.data);
-  const eval::EvalConfig config = eval::EvalConfig::synthetic();
+  eval::EvalConfig config = eval::EvalConfig::synthetic();
+  if (a.loose) {
+    config.iou = eval::loose_thresholds();
+  }
   constexpr std::array<io::ObjectClass, 3> kClasses = {
       io::ObjectClass::car, io::ObjectClass::pedestrian, io::ObjectClass::cyclist};
 
   nlohmann::json out = nlohmann::json::array();
+  char iou[160];
+  std::snprintf(
+      iou, sizeof iou,
+      "AP R40 Moderate, IoU above Car %.2f, Pedestrian %.2f, Cyclist %.2f (3D and BEV)\n\n",
+      config.iou.box3d[0], config.iou.box3d[1], config.iou.box3d[2]);
   std::string md =
+      std::string(iou) +
       "| run | Car 3D | Ped 3D | Cyc 3D | mAP 3D | % of first | Car BEV | Ped BEV | Cyc BEV | "
       "mAP BEV | % of first | cost "
       "|\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
@@ -146,6 +156,9 @@ void add_compare(CLI::App& app) {
       ->required();
   cmd->add_option("--markdown", a->markdown, "Write the table here");
   cmd->add_option("--json", a->json, "Write every number here");
+  cmd->add_flag("--loose", a->loose,
+                "Loose IoU thresholds (Car 0.5, Pedestrian 0.25, Cyclist 0.25) instead of 0.7 / "
+                "0.5 / 0.5: detection without the box precision");
   cmd->callback([a] { run_compare(*a); });
 }
 

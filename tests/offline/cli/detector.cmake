@@ -28,8 +28,10 @@ endif()
 run("wrote 3 result files" detect --weights ${WORK}/run/weights.mixsupw --data ${WORK}/data
     --out ${WORK}/results)
 run("Car.*JSON summary" eval --data ${WORK}/data --results ${WORK}/results)
-run("\\| run \\| Car 3D.*\\| mix \\|" compare --data ${WORK}/data --weights
+run("IoU above Car 0.70.*\\| run \\| Car 3D.*\\| mix \\|" compare --data ${WORK}/data --weights
     ${WORK}/run/weights.mixsupw --run mix=${WORK}/results:${WORK}/labels.json)
+run("IoU above Car 0.50, Pedestrian 0.25.*\\| mix \\|" compare --loose --data ${WORK}/data
+    --weights ${WORK}/run/weights.mixsupw --run mix=${WORK}/results:${WORK}/labels.json)
 run("wrote .*p.png .*predictions" render --data ${WORK}/data --frame 000000 --predictions
     ${WORK}/results --out ${WORK}/p.png)
 
