@@ -122,8 +122,8 @@ Parts build_clutter(Clutter kind, Rng& rng) {
       break;
     }
     case Clutter::statue: {
-      // A standing figure of a pedestrian's shape on a plinth: only its height above the
-      // ground and its stillness tell it apart.
+      // A figure of a pedestrian's shape and pose on a plinth: only the plinth under it and
+      // its one material tell it apart.
       const double plinth = rng.uniform(0.15, 0.7);
       const double side = rng.uniform(0.5, 0.8);
       const Material stone = colour(rng, 0.2, 0.5);
