@@ -108,6 +108,7 @@ void read(const json& j, detectors::Config& c) {
   b.get_array("convs", c.backbone.convs);
   b.get("up_channels", c.backbone.up_channels);
   b.get("head_channels", c.backbone.head_channels);
+  b.get("box_head_channels", c.backbone.box_head_channels);
   b.get("bn_momentum", c.backbone.bn_momentum);
   b.finish();
   Fields d(sub("decode"), "decode");
@@ -149,6 +150,7 @@ std::string config_to_json(const detectors::Config& c) {
         {"convs", c.backbone.convs},
         {"up_channels", c.backbone.up_channels},
         {"head_channels", c.backbone.head_channels},
+        {"box_head_channels", c.backbone.box_head_channels},
         {"bn_momentum", c.backbone.bn_momentum}}},
       {"decode",
        {{"score_threshold", c.decode.score_threshold},

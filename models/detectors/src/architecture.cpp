@@ -36,8 +36,9 @@ nn::Graph build_graph(const Config& config) {
   const nn::LayerOptions logits{
       .bias = true, .batch_norm = false, .activation = nn::Activation::none};
   g.mark_output(g.conv2d(std::string(kHeatmapOutput), shared, kNumClasses, 3, 1, logits));
-  g.mark_output(
-      g.conv2d(std::string(kRegressionOutput), shared, kRegressionChannels, 3, 1, logits));
+  const int box =
+      b.box_head_channels > 0 ? g.conv2d("head.box", neck, b.box_head_channels, 3, 1, bn) : shared;
+  g.mark_output(g.conv2d(std::string(kRegressionOutput), box, kRegressionChannels, 3, 1, logits));
   return g;
 }
 

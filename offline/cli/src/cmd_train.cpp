@@ -122,6 +122,13 @@ void add_train(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--weight-decay", o.weight_decay, "AdamW decoupled weight decay")
       ->capture_default_str();
+  cmd->add_option("--regression-weight", o.loss.regression_weight,
+                  "Weight of the L1 box loss against the heatmap focal loss")
+      ->capture_default_str();
+  cmd->add_option("--heading-weight", o.loss.regression.heading_weight,
+                  "Share of the yaw loss that tells front from back (1: plain L1; the rest "
+                  "forgives a reversed heading)")
+      ->capture_default_str();
   cmd->add_option("--seed", o.seed, "Seed of initialisation, order and augmentation")
       ->capture_default_str();
   cmd->add_option("--checkpoint-every", o.checkpoint_every, "Steps between checkpoints")

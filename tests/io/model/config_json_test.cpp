@@ -20,6 +20,7 @@ detectors::Config unusual() {
   c.backbone.convs = {0, 1, 3};
   c.backbone.up_channels = 12;
   c.backbone.head_channels = 20;
+  c.backbone.box_head_channels = 28;
   c.decode = {.score_threshold = 0.3F,
               .pre_max = 77,
               .post_max = 33,
@@ -39,6 +40,7 @@ TEST(ConfigJson, RoundTripsEveryField) {
   ASSERT_EQ(config_from_json(config_to_json(c), back), "");
   EXPECT_TRUE(same(c, back));
   EXPECT_EQ(back.backbone.convs[2], 3);
+  EXPECT_EQ(back.backbone.box_head_channels, 28);
   EXPECT_EQ(back.decode.nms, detectors::NmsKind::circle);
   EXPECT_FLOAT_EQ(back.grid.pillar, 0.2F);
   EXPECT_FALSE(same(c, detectors::Config{}));

@@ -1,5 +1,6 @@
 mixsup_test(detectors_test
   SOURCES
+    architecture_test.cpp
     config_test.cpp
     decode_test.cpp
     pillarize_test.cpp

@@ -32,6 +32,7 @@ TEST(Config, RefusesEachBadField) {
   refuses([](Config& c) { c.grid.x_max = 12.8F + 0.32F; }, "multiple of 8");
   refuses([](Config& c) { c.capacity.max_pillars = 0; }, "capacity");
   refuses([](Config& c) { c.backbone.channels[1] = 0; }, "backbone");
+  refuses([](Config& c) { c.backbone.box_head_channels = -1; }, "backbone");
   refuses([](Config& c) { c.decode.score_threshold = 1.0F; }, "score_threshold");
   refuses([](Config& c) { c.decode.post_max = c.decode.pre_max + 1; }, "post_max");
   refuses([](Config& c) { c.decode.circle_radius[2] = -1.0F; }, "radii");

@@ -92,6 +92,39 @@ double focal_loss(std::span<const float> logits, std::span<const float> target, 
   return sum * inv_n;
 }
 
+namespace {
+
+double sign(double x) noexcept {
+  return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0);
+}
+
+// The yaw pair's share of l1_loss (see RegressionLossConfig::heading_weight); grad, when not
+// empty, gets its gradient times inv_n added.
+double yaw_pair_l1(std::span<const float> pred, const RegressionEntry& e,
+                   const RegressionLossConfig& config, std::span<float> grad, double inv_n) {
+  const std::array<double, 2> w = {config.weights[kSinYaw], config.weights[kCosYaw]};
+  const std::array<double, 2> to_yaw = {pred[0] - e.target[kSinYaw], pred[1] - e.target[kCosYaw]};
+  const std::array<double, 2> to_reverse = {pred[0] + e.target[kSinYaw],
+                                            pred[1] + e.target[kCosYaw]};
+  const auto l1 = [&](const std::array<double, 2>& d) {
+    return w[0] * std::fabs(d[0]) + w[1] * std::fabs(d[1]);
+  };
+  const double h = config.heading_weight;
+  const double yaw = l1(to_yaw);
+  const double reverse = l1(to_reverse);
+  const bool reverse_nearer = reverse < yaw;
+  if (!grad.empty()) {
+    for (std::size_t c = 0; c < 2; ++c) {
+      const double nearer = reverse_nearer ? to_reverse[c] : to_yaw[c];
+      const double g = w[c] * (h * sign(to_yaw[c]) + (1.0 - h) * sign(nearer));
+      grad[c] += static_cast<float>(g * inv_n);
+    }
+  }
+  return h * yaw + (1.0 - h) * std::min(yaw, reverse);
+}
+
+}  // namespace
+
 double l1_loss(std::span<const float> regression, std::span<const RegressionEntry> entries,
                double normaliser, const RegressionLossConfig& config, std::span<float> grad) {
   if (regression.size() % kNumRegressionChannels != 0) {
@@ -111,15 +144,16 @@ double l1_loss(std::span<const float> regression, std::span<const RegressionEntr
                         std::to_string(pixels));
     }
     const std::size_t base = static_cast<std::size_t>(e.pixel) * kNumRegressionChannels;
-    for (std::size_t c = 0; c < kNumRegressionChannels; ++c) {
+    for (std::size_t c = 0; c < kSinYaw; ++c) {
       const double diff = static_cast<double>(regression[base + c]) - e.target[c];
       const double w = config.weights[c];
       sum += w * std::fabs(diff);
       if (!grad.empty()) {
-        const double s = diff > 0.0 ? 1.0 : (diff < 0.0 ? -1.0 : 0.0);
-        grad[base + c] += static_cast<float>(w * s * inv_n);
+        grad[base + c] += static_cast<float>(w * sign(diff) * inv_n);
       }
     }
+    sum += yaw_pair_l1(regression.subspan(base + kSinYaw, 2), e, config,
+                       grad.empty() ? grad : grad.subspan(base + kSinYaw, 2), inv_n);
   }
   return sum * inv_n;
 }

@@ -63,6 +63,12 @@ void check(const TrainOptions& o, const TrainingData& data) {
   if (!(o.max_lr > 0.0) || o.weight_decay < 0.0 || o.max_grad_norm < 0.0) {
     throw TrainError("train: max_lr must be > 0, weight_decay and max_grad_norm >= 0");
   }
+  if (!(o.loss.regression_weight > 0.0) || !std::isfinite(o.loss.regression_weight)) {
+    throw TrainError("train: regression_weight must be finite and > 0");
+  }
+  if (!(o.loss.regression.heading_weight >= 0.0 && o.loss.regression.heading_weight <= 1.0)) {
+    throw TrainError("train: heading_weight must lie in [0, 1]");
+  }
   if (o.checkpoint_every < 1 || o.log_every < 1) {
     throw TrainError("train: checkpoint_every and log_every must be >= 1");
   }
@@ -87,6 +93,7 @@ std::string options_fingerprint(const TrainOptions& o) {
       {"focal", {o.loss.focal.alpha, o.loss.focal.beta, o.loss.focal.clamp}},
       {"regression_weights", o.loss.regression.weights},
       {"regression_weight", o.loss.regression_weight},
+      {"heading_weight", o.loss.regression.heading_weight},
       {"epochs", o.epochs},
       {"batch_size", o.batch_size},
       {"replicas", o.replicas},

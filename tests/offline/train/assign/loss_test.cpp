@@ -191,6 +191,59 @@ TEST(L1LossTest, ZeroWeightChannelIsIgnored) {
   EXPECT_THROW((void)l1_loss(std::vector<float>(7), s.targets.entries, 1.0, cfg, {}), AssignError);
 }
 
+TEST(L1LossTest, HeadingWeightDiscountsTheReversedHeadingOnly) {
+  const Scene s = make_scene();
+  const RegressionEntry& e = s.targets.entries[0];
+  const std::size_t sin_at = e.pixel * kNumRegressionChannels + kSinYaw;
+  const std::size_t cos_at = e.pixel * kNumRegressionChannels + kCosYaw;
+  // Every channel exact, but the yaw pair points the other way: plain L1 charges
+  // 2 (|sin| + |cos|), the min term nothing.
+  std::vector<float> reversed(s.targets.regression);
+  reversed[sin_at] = -e.target[kSinYaw];
+  reversed[cos_at] = -e.target[kCosYaw];
+  const double plain = 2.0 * (std::fabs(e.target[kSinYaw]) + std::fabs(e.target[kCosYaw]));
+  ASSERT_GT(plain, 1.0);
+  RegressionLossConfig cfg;
+  EXPECT_NEAR(l1_loss(reversed, s.targets.entries, 1.0, cfg, {}), plain, 1e-6);
+  cfg.heading_weight = 0.25;
+  EXPECT_NEAR(l1_loss(reversed, s.targets.entries, 1.0, cfg, {}), 0.25 * plain, 1e-6);
+  cfg.heading_weight = 0.0;
+  EXPECT_NEAR(l1_loss(reversed, s.targets.entries, 1.0, cfg, {}), 0.0, 1e-6);
+  // Off by 0.1 on sin, nearer the true heading: the discount does not apply.
+  std::vector<float> near(s.targets.regression);
+  near[sin_at] += 0.1F;
+  for (const double h : {0.0, 0.25, 1.0}) {
+    cfg.heading_weight = h;
+    EXPECT_NEAR(l1_loss(near, s.targets.entries, 1.0, cfg, {}), 0.1, 1e-6) << h;
+  }
+}
+
+TEST(L1LossTest, HeadingWeightGradientMatchesFiniteDifferences) {
+  const Scene s = make_scene();
+  ASSERT_EQ(s.targets.entries.size(), 2U);
+  RegressionLossConfig cfg;
+  cfg.weights = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.5, 2.0};
+  cfg.heading_weight = 0.3;
+  // Channels 0.2 to 0.5 off (no kink within the step); the yaw pair of entry 0 lies nearer the
+  // reversed heading, that of entry 1 nearer the true one, so both branches are checked.
+  std::vector<float> pred(s.targets.regression);
+  const std::vector<float> off = random_values(pred.size(), 0.2, 0.5, 9);
+  for (std::size_t i = 0; i < s.targets.entries.size(); ++i) {
+    const RegressionEntry& e = s.targets.entries[i];
+    for (std::size_t c = 0; c < kNumRegressionChannels; ++c) {
+      const std::size_t at = e.pixel * kNumRegressionChannels + c;
+      const bool flip = i == 0 && (c == kSinYaw || c == kCosYaw);
+      pred[at] = (flip ? -e.target[c] : e.target[c]) + ((c % 2 == 0) ? off[at] : -off[at]);
+    }
+  }
+  std::vector<float> grad(pred.size());
+  (void)l1_loss(pred, s.targets.entries, 2.0, cfg, grad);
+  expect_gradient(
+      pred, grad,
+      [&](const std::vector<float>& v) { return l1_loss(v, s.targets.entries, 2.0, cfg, {}); },
+      1e-4);
+}
+
 TEST(CenterLossTest, NormalisersArePeaksAndBoxLabels) {
   const Scene s = make_scene();
   ASSERT_EQ(s.targets.num_peaks, 5U);  // 2 boxes + 3 clusters

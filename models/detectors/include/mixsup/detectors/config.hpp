@@ -51,6 +51,10 @@ struct Backbone {
   // convolution (stride 1, 2, 4: stride 1 is a 1x1 convolution) with this many channels.
   int up_channels = 32;
   int head_channels = 48;  // the shared 3x3 convolution before the two output convolutions
+  // 0: the box regression reads the shared convolution too. Otherwise the regression output
+  // gets a 3x3 convolution of its own, of this width, so geometry need not share features
+  // with the heatmap.
+  int box_head_channels = 0;
   // Training only: the running statistics' update rate (CenterPoint's 0.01). A short run needs
   // more, or its eval-form batch norm still remembers the initial statistics.
   float bn_momentum = 0.01F;

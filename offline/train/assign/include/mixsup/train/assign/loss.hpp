@@ -33,6 +33,12 @@ struct FocalLossConfig {
 
 struct RegressionLossConfig {
   std::array<double, kNumRegressionChannels> weights = {1, 1, 1, 1, 1, 1, 1, 1};
+  // The (sin, cos) yaw pair's L1 is heading_weight * L1(to the yaw) + (1 - heading_weight) *
+  // min(L1(to the yaw), L1(to the yaw + pi)). 1 is CenterPoint's plain L1. Where the points do
+  // not tell a car's front from its back, plain L1 pulls the pair towards the mean of the two
+  // headings, near (0, 0), and its atan2 is then any angle; the min term lets the pair settle
+  // on one of them, and the heading term still picks the true one where it can be told.
+  double heading_weight = 1.0;
 };
 
 // Loss value; grad (same size as logits, or empty to skip) is overwritten with d loss / d x.

@@ -17,12 +17,22 @@
 
 namespace mixsup::train {
 
+// CenterPoint's losses with two changes, each measured on mixsup's benchmark (see
+// offline/train/README.md): the box loss weighs 1, not 0.25, and the yaw loss forgives a
+// reversed heading (heading_weight 0.3), which about halves the yaw error.
+inline CenterLossConfig default_training_loss() {
+  CenterLossConfig c;
+  c.regression_weight = 1.0;
+  c.regression.heading_weight = 0.3;
+  return c;
+}
+
 struct TrainOptions {
   detectors::Config model{};
   AugmentConfig augment{};
   bool augmentation = true;
   std::array<std::int32_t, 3> min_radius = {3, 2, 2};  // cluster / floor radius per class
-  CenterLossConfig loss{};
+  CenterLossConfig loss = default_training_loss();
   int epochs = 20;
   int batch_size = 4;  // samples per step, split evenly over the replicas
   int replicas = 2;
