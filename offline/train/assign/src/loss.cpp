@@ -94,6 +94,9 @@ double focal_loss(std::span<const float> logits, std::span<const float> target, 
 
 namespace {
 
+// l1_loss takes the channels before kSinYaw one by one and the yaw pair last.
+static_assert(kSinYaw + 1 == kCosYaw && kCosYaw + 1 == kNumRegressionChannels);
+
 double sign(double x) noexcept {
   return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0);
 }
