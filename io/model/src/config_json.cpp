@@ -1,5 +1,6 @@
 #include "mixsup/model/config_json.hpp"
 
+#include <array>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <stdexcept>
@@ -8,6 +9,10 @@ namespace mixsup::model {
 namespace {
 
 using nlohmann::json;
+
+// io::ObjectClass order, as the size prior is indexed.
+constexpr std::array<const char*, detectors::kNumClasses> kClassNames = {"car", "pedestrian",
+                                                                         "cyclist"};
 
 struct ConfigError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -82,7 +87,7 @@ class Fields {
   std::set<std::string> seen_;
 };
 
-void read(const json& j, detectors::Config& c) {
+void read(const json& j, MissingSizePrior missing_prior, detectors::Config& c) {
   Fields top(j, "config");
   static const json kEmpty = json::object();
   const auto sub = [&](const char* key) -> const json& {
@@ -126,6 +131,19 @@ void read(const json& j, detectors::Config& c) {
   }
   d.get("nms_iou", c.decode.nms_iou);
   d.get_array("circle_radius", c.decode.circle_radius);
+  if (missing_prior == MissingSizePrior::unit_prior) {
+    c.decode.size_prior = detectors::kUnitSizePrior;
+  }
+  if (const json* prior = d.raw("size_prior"); prior != nullptr) {
+    Fields p(*prior, "decode.size_prior");
+    for (std::size_t cls = 0; cls < kClassNames.size(); ++cls) {
+      if (p.raw(kClassNames[cls]) == nullptr) {
+        throw ConfigError(std::string("decode.size_prior: missing \"") + kClassNames[cls] + "\"");
+      }
+      p.get_array(kClassNames[cls], c.decode.size_prior[cls]);
+    }
+    p.finish();
+  }
   d.finish();
   top.finish();
 }
@@ -158,16 +176,21 @@ std::string config_to_json(const detectors::Config& c) {
         {"post_max", c.decode.post_max},
         {"nms", c.decode.nms == detectors::NmsKind::circle ? "circle" : "rotated"},
         {"nms_iou", c.decode.nms_iou},
-        {"circle_radius", c.decode.circle_radius}}},
+        {"circle_radius", c.decode.circle_radius},
+        {"size_prior",
+         {{kClassNames[0], c.decode.size_prior[0]},
+          {kClassNames[1], c.decode.size_prior[1]},
+          {kClassNames[2], c.decode.size_prior[2]}}}}},
   };
   return j.dump(2);
 }
 
-std::string config_from_json(std::string_view text, detectors::Config& out) noexcept {
+std::string config_from_json(std::string_view text, detectors::Config& out,
+                             MissingSizePrior missing_prior) noexcept {
   try {
     const json j = json::parse(text);
     detectors::Config c;
-    read(j, c);
+    read(j, missing_prior, c);
     if (const std::string_view problem = detectors::validate(c); !problem.empty()) {
       return std::string(problem);
     }

@@ -30,7 +30,9 @@ weights::Error load_frozen_detector(const std::filesystem::path& path, FrozenDet
       return e;
     }
     const std::string where = path.string();
-    if (std::string problem = config_from_json(d.file.config_json(), d.config); !problem.empty()) {
+    if (std::string problem =
+            config_from_json(d.file.config_json(), d.config, MissingSizePrior::unit_prior);
+        !problem.empty()) {
       return {weights::ErrorCode::bad_config, where + ": config: " + problem};
     }
     d.graph = detectors::build_graph(d.config);

@@ -86,6 +86,13 @@ std::string_view validate(const Config& config) noexcept {
       return "decode: circle radii must be finite and >= 0";
     }
   }
+  for (const BoxSize& size : d.size_prior) {
+    for (float v : size) {
+      if (!(v >= 0.01F && v <= 100.0F)) {  // also refuses NaN
+        return "decode: size_prior entries must be in [0.01, 100] m";
+      }
+    }
+  }
   return {};
 }
 

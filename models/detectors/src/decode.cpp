@@ -23,19 +23,21 @@ DecodeScratchSizes decode_scratch_sizes(const Config& config) noexcept {
   return {.candidates = static_cast<std::size_t>(config.decode.pre_max)};
 }
 
-geometry::Box decode_box(const Config& config, std::int32_t row, std::int32_t col,
+geometry::Box decode_box(const Config& config, std::int32_t cls, std::int32_t row, std::int32_t col,
                          std::span<const float, kRegressionChannels> reg) noexcept {
   const float cell = config.head_cell();
-  const auto size = [&](float log_size) {
-    return std::exp(std::clamp(log_size, -kMaxLogSize, kMaxLogSize));
+  const BoxSize& prior =
+      config.decode.size_prior[static_cast<std::size_t>(std::clamp(cls, 0, kNumClasses - 1))];
+  const auto size = [&](float log_size, float prior_size) {
+    return prior_size * std::exp(std::clamp(log_size, -kMaxLogSize, kMaxLogSize));
   };
   return {
       .x = config.grid.x_min + (static_cast<float>(col) + reg[0]) * cell,
       .y = config.grid.y_min + (static_cast<float>(row) + reg[1]) * cell,
       .z = reg[2],
-      .l = size(reg[3]),
-      .w = size(reg[4]),
-      .h = size(reg[5]),
+      .l = size(reg[3], prior[0]),
+      .w = size(reg[4], prior[1]),
+      .h = size(reg[5], prior[2]),
       .yaw = geometry::normalize_yaw(std::atan2(reg[6], reg[7])),
   };
 }
@@ -137,8 +139,9 @@ DecodeResult decode(const Config& config, nn::ConstTensor heatmap, nn::ConstTens
     const std::int32_t pixel = scratch.pixels[slot];
     const std::span<const float, kRegressionChannels> v(
         reg + static_cast<std::ptrdiff_t>(pixel) * kRegressionChannels, kRegressionChannels);
-    scratch.boxes[i] = decode_box(config, pixel / static_cast<std::int32_t>(w),
-                                  pixel % static_cast<std::int32_t>(w), v);
+    scratch.boxes[i] =
+        decode_box(config, scratch.classes[slot], pixel / static_cast<std::int32_t>(w),
+                   pixel % static_cast<std::int32_t>(w), v);
     scratch.scores[i] = sigmoid(scratch.logits[slot]);
   }
 

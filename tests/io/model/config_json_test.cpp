@@ -26,7 +26,8 @@ detectors::Config unusual() {
               .post_max = 33,
               .nms = detectors::NmsKind::circle,
               .nms_iou = 0.25F,
-              .circle_radius = {1.5F, 0.25F, 0.75F}};
+              .circle_radius = {1.5F, 0.25F, 0.75F},
+              .size_prior = {{{4.5F, 1.9F, 1.7F}, {0.5F, 0.4F, 1.9F}, {2.0F, 0.7F, 1.6F}}}};
   return c;
 }
 
@@ -43,7 +44,19 @@ TEST(ConfigJson, RoundTripsEveryField) {
   EXPECT_EQ(back.backbone.box_head_channels, 28);
   EXPECT_EQ(back.decode.nms, detectors::NmsKind::circle);
   EXPECT_FLOAT_EQ(back.grid.pillar, 0.2F);
+  EXPECT_FLOAT_EQ(back.decode.size_prior[1][2], 1.9F);
   EXPECT_FALSE(same(c, detectors::Config{}));
+}
+
+TEST(ConfigJson, AMissingSizePriorIsTheDefaultOrUnitForOldWeightsFiles) {
+  detectors::Config back;
+  ASSERT_EQ(config_from_json("{}", back), "");
+  EXPECT_EQ(back.decode.size_prior, detectors::kKittiSizePrior);
+  ASSERT_EQ(config_from_json("{}", back, MissingSizePrior::unit_prior), "");
+  EXPECT_EQ(back.decode.size_prior, detectors::kUnitSizePrior);
+  // A prior that is there wins either way.
+  ASSERT_EQ(config_from_json(config_to_json(unusual()), back, MissingSizePrior::unit_prior), "");
+  EXPECT_TRUE(same(back, unusual()));
 }
 
 TEST(ConfigJson, MissingFieldsTakeTheDefaults) {
@@ -71,6 +84,13 @@ TEST(ConfigJson, RefusesBadInputWithAMessageAndLeavesTheOutput) {
   refuses(R"({"backbone": {"channels": [1, 2]}})", "backbone.channels: expected an array of 3");
   refuses(R"({"decode": {"nms": "square"}})", "decode.nms");
   refuses(R"({"grid": {"pillar": 0.3}})", "whole numbers");  // valid JSON, invalid config
+  refuses(R"({"decode": {"size_prior": {"car": [4, 2, 1.5]}}})", "missing \"pedestrian\"");
+  refuses(
+      R"({"decode": {"size_prior": {"car": [4, 2], "pedestrian": [1, 1, 1], "cyclist": [1, 1, 1]}}})",
+      "decode.size_prior.car: expected an array of 3");
+  refuses(
+      R"({"decode": {"size_prior": {"car": [4, 2, 0], "pedestrian": [1, 1, 1], "cyclist": [1, 1, 1]}}})",
+      "size_prior entries");
 }
 
 }  // namespace

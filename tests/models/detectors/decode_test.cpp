@@ -1,5 +1,6 @@
 #include "mixsup/detectors/decode.hpp"
 
+#include <array>
 #include <cmath>
 #include <utility>
 #include <vector>
@@ -38,7 +39,8 @@ struct Maps {
     keep.resize(n);
     footprints.resize(n);
   }
-  // A peak with a box of the given size and yaw regressed at (row, col).
+  // A peak with a box of the given size (metres: encoded against the class's prior) and yaw
+  // regressed at (row, col).
   void peak(int row, int col, int cls, float p, float dx = 0.5F, float dy = 0.5F, float l = 4.0F,
             float wd = 1.8F, float yaw = 0.0F) {
     heat[static_cast<std::size_t>((row * w + col) * kNumClasses + cls)] = logit(p);
@@ -46,9 +48,10 @@ struct Maps {
     r[0] = dx;
     r[1] = dy;
     r[2] = -1.0F;
-    r[3] = std::log(l);
-    r[4] = std::log(wd);
-    r[5] = std::log(1.5F);
+    const BoxSize& prior = config.decode.size_prior[static_cast<std::size_t>(cls)];
+    r[3] = std::log(l / prior[0]);
+    r[4] = std::log(wd / prior[1]);
+    r[5] = std::log(1.5F / prior[2]);
     r[6] = std::sin(yaw);
     r[7] = std::cos(yaw);
   }
@@ -101,6 +104,32 @@ TEST(Decode, APeakBecomesItsRegressedBox) {
   EXPECT_NEAR(d.box.w, 0.6F, 1e-5);
   EXPECT_NEAR(d.box.h, 1.5F, 1e-5);
   EXPECT_NEAR(d.box.yaw, 2.5F, 1e-5);
+}
+
+TEST(Decode, SizesAreTheDetectedClassesPriorTimesTheRegressedFactor) {
+  Config c = testing::small_config();
+  c.decode.size_prior = {{{4.0F, 2.0F, 1.5F}, {0.5F, 0.5F, 2.0F}, {2.0F, 0.5F, 1.0F}}};
+  const std::array<float, kRegressionChannels> zero{};
+  const geometry::Box car = decode_box(c, 0, 3, 3, zero);
+  const geometry::Box cyclist = decode_box(c, 2, 3, 3, zero);
+  EXPECT_FLOAT_EQ(car.l, 4.0F);
+  EXPECT_FLOAT_EQ(car.w, 2.0F);
+  EXPECT_FLOAT_EQ(car.h, 1.5F);
+  EXPECT_FLOAT_EQ(cyclist.l, 2.0F);
+  EXPECT_FLOAT_EQ(cyclist.h, 1.0F);
+  std::array<float, kRegressionChannels> reg{};
+  reg[3] = std::log(1.5F);
+  reg[5] = -std::log(2.0F);
+  const geometry::Box pedestrian = decode_box(c, 1, 3, 3, reg);
+  EXPECT_NEAR(pedestrian.l, 0.75F, 1e-6);
+  EXPECT_NEAR(pedestrian.w, 0.5F, 1e-6);
+  EXPECT_NEAR(pedestrian.h, 1.0F, 1e-6);
+  // Through decode(): the class of the heatmap peak picks the prior.
+  Maps m(c);
+  m.peak(5, 5, 1, 0.9F);
+  m.reg[(5 * m.w + 5) * kRegressionChannels + 3] = 0.0F;
+  ASSERT_EQ(m.run().count, 1U);
+  EXPECT_FLOAT_EQ(m.out[0].box.l, 0.5F);
 }
 
 TEST(Decode, OnlyLocalMaximaAreCandidates) {

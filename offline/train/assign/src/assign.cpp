@@ -23,6 +23,14 @@ void validate(const AssignConfig& config) {
     throw AssignError("assign: min_overlap must lie in (0, 1), got " +
                       std::to_string(config.min_overlap));
   }
+  for (const auto& size : config.size_prior) {
+    for (float v : size) {
+      if (!(v > 0.0F && std::isfinite(v))) {
+        throw AssignError("assign: size_prior entries must be finite and > 0, got " +
+                          std::to_string(v));
+      }
+    }
+  }
 }
 
 double gaussian_radius(double height, double width, double min_overlap) noexcept {
@@ -148,9 +156,10 @@ void assign(const Sample& sample, const AssignConfig& config, Targets& out) {
     e.target[kDx] = static_cast<float>(g.col_coord(b.box.x) - px->col);
     e.target[kDy] = static_cast<float>(g.row_coord(b.box.y) - px->row);
     e.target[kZ] = b.box.z;
-    e.target[kLogL] = std::log(b.box.l);
-    e.target[kLogW] = std::log(b.box.w);
-    e.target[kLogH] = std::log(b.box.h);
+    const auto& prior = config.size_prior[static_cast<std::size_t>(b.cls)];
+    e.target[kLogL] = std::log(b.box.l / prior[0]);
+    e.target[kLogW] = std::log(b.box.w / prior[1]);
+    e.target[kLogH] = std::log(b.box.h / prior[2]);
     e.target[kSinYaw] = std::sin(b.box.yaw);
     e.target[kCosYaw] = std::cos(b.box.yaw);
     std::copy(

@@ -12,6 +12,16 @@ HeadGeometry head_geometry(const detectors::Config& config) noexcept {
           .cols = config.head_width()};
 }
 
+AssignConfig assign_config_for(
+    const detectors::Config& config,
+    const std::array<std::int32_t, io::kNumObjectClasses>& min_radius) noexcept {
+  AssignConfig a;
+  a.geometry = head_geometry(config);
+  a.min_radius = min_radius;
+  a.size_prior = config.decode.size_prior;
+  return a;
+}
+
 PrepareScratch::PrepareScratch(const detectors::Config& config) {
   const detectors::PillarBufferSizes s = detectors::pillar_buffer_sizes(config);
   features_ = nn::AlignedBuffer(s.features);

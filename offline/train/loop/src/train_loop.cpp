@@ -149,9 +149,7 @@ TrainResult train_detector(const TrainOptions& o, const TrainingData& data,
     result.resumed = true;
   }
 
-  AssignConfig assign_config;
-  assign_config.geometry = head_geometry(o.model);
-  assign_config.min_radius = o.min_radius;
+  const AssignConfig assign_config = assign_config_for(o.model, o.min_radius);
   validate(assign_config);
   const AugmentConfig* augment = o.augmentation ? &o.augment : nullptr;
   const int threads = std::max(1, o.threads);

@@ -94,6 +94,35 @@ TEST(AssignTest, YawAndHeightTargets) {
   EXPECT_NEAR(t.entries[0].target[kCosYaw], std::cos(2.5), 1e-6);
 }
 
+TEST(AssignTest, SizeTargetsAreLogsAgainstTheLabelClassesPrior) {
+  AssignConfig cfg = unit_config();
+  cfg.size_prior = {{{4.0F, 2.0F, 1.5F}, {0.5F, 0.5F, 2.0F}, {2.0F, 0.5F, 1.0F}}};
+  Sample s;
+  const geometry::Box car{5.5F, 5.5F, -1.0F, 5.0F, 2.0F, 1.5F, 0.0F};
+  const geometry::Box cyclist{14.5F, 14.5F, -1.0F, 1.0F, 0.5F, 2.0F, 0.0F};
+  fill_box(s.points, car, 4);
+  fill_box(s.points, cyclist, 4);
+  s.boxes.push_back({io::ObjectClass::car, car});
+  s.boxes.push_back({io::ObjectClass::cyclist, cyclist});
+  const Targets t = assign(s, cfg);
+  ASSERT_EQ(t.entries.size(), 2U);
+  EXPECT_NEAR(t.entries[0].target[kLogL], std::log(5.0 / 4.0), 1e-6);
+  EXPECT_NEAR(t.entries[0].target[kLogW], 0.0, 1e-6);
+  EXPECT_NEAR(t.entries[0].target[kLogH], 0.0, 1e-6);
+  EXPECT_NEAR(t.entries[1].target[kLogL], std::log(0.5), 1e-6);
+  EXPECT_NEAR(t.entries[1].target[kLogW], 0.0, 1e-6);
+  EXPECT_NEAR(t.entries[1].target[kLogH], std::log(2.0), 1e-6);
+}
+
+TEST(AssignTest, RefusesASizePriorThatIsNotPositive) {
+  AssignConfig cfg = unit_config();
+  validate(cfg);
+  cfg.size_prior[2][1] = 0.0F;
+  EXPECT_THROW(validate(cfg), AssignError);
+  cfg.size_prior[2][1] = std::nanf("");
+  EXPECT_THROW(validate(cfg), AssignError);
+}
+
 TEST(AssignTest, EmptyBoxPeaksAtTheBoxCentre) {
   const AssignConfig cfg = unit_config();
   Sample s;

@@ -5,3 +5,9 @@ mixsup_test(train_loop_test
   DEPS mixsup::train_loop mixsup::model mixsup::detectors mixsup::eval mixsup::sim
        mixsup::labels mixsup::test_threads
   LABELS offline)
+
+# The trainer's targets against the detector's decoding (size prior, offsets, yaw).
+mixsup_test(prepared_batch_test
+  SOURCES prepared_batch_test.cpp
+  DEPS mixsup::train_loop mixsup::detectors
+  LABELS offline)

@@ -23,6 +23,18 @@ inline constexpr int kPointFeatures =
     9;  // x y z i, offsets to pillar mean (3), to pillar centre (2)
 inline constexpr int kRegressionChannels = 8;  // dx dy z log l, w, h sin cos
 
+// Length, width, height in metres.
+using BoxSize = std::array<float, 3>;
+using SizePrior = std::array<BoxSize, kNumClasses>;
+// PointPillars' KITTI anchor sizes (car, pedestrian, cyclist). The synthetic world's training
+// split has geometric-mean sizes within 8 % of these.
+inline constexpr SizePrior kKittiSizePrior = {
+    {{3.9F, 1.6F, 1.56F}, {0.8F, 0.6F, 1.73F}, {1.76F, 0.6F, 1.73F}}};
+// Plain CenterPoint: the size channels are log(l, w, h) themselves. Weights files written before
+// the prior existed carry no prior and mean this.
+inline constexpr SizePrior kUnitSizePrior = {
+    {{1.0F, 1.0F, 1.0F}, {1.0F, 1.0F, 1.0F}, {1.0F, 1.0F, 1.0F}}};
+
 // The point-cloud region and its pillar grid. Rows of the canvas index y, columns index x.
 struct PillarGrid {
   float x_min = 0.0F;
@@ -70,6 +82,11 @@ struct Decode {
   float nms_iou = 0.1F;  // rotated: suppress above this BEV IoU (same class)
   // circle: CenterPoint's per-class centre distances in metres (its "min_radius" are squared).
   std::array<float, kNumClasses> circle_radius = {2.0F, 0.5F, 0.8F};
+  // The size channels are log(size / prior of the detected class): the regression is shared
+  // by all classes, and with a prior its zero output is a plausible box of each class rather
+  // than one size for all (cyclists came out 0.19 m short with shared log sizes). The targets
+  // are still METHOD.md's log(l, w, h), shifted by a per-class constant.
+  SizePrior size_prior = kKittiSizePrior;
 };
 
 struct Config {

@@ -50,8 +50,10 @@ struct DecodeResult {
                                   nn::ConstTensor regression, DecodeScratch scratch,
                                   std::span<Detection> out) noexcept;
 
-// The box a regression vector at pixel (row, col) stands for (the trainer's targets invert it).
-[[nodiscard]] geometry::Box decode_box(const Config& config, std::int32_t row, std::int32_t col,
+// The box a regression vector at pixel (row, col) stands for when the heatmap's class is cls
+// (io::ObjectClass; it picks the size prior). The trainer's targets invert it.
+[[nodiscard]] geometry::Box decode_box(const Config& config, std::int32_t cls, std::int32_t row,
+                                       std::int32_t col,
                                        std::span<const float, kRegressionChannels> reg) noexcept;
 
 }  // namespace mixsup::detectors

@@ -21,9 +21,14 @@ struct AssignConfig {
   // labels use exactly this radius.
   std::array<std::int32_t, io::kNumObjectClasses> min_radius = {3, 2, 2};
   double min_overlap = 0.1;  // CornerNet's IoU for the box-label radius (CenterPoint: 0.1)
+  // Per class (l, w, h) in metres: the size targets are log(size / prior), as the detector's
+  // decode_box inverts them (models/detectors Decode::size_prior). Ones give plain log sizes.
+  std::array<std::array<float, 3>, io::kNumObjectClasses> size_prior = {
+      {{1.0F, 1.0F, 1.0F}, {1.0F, 1.0F, 1.0F}, {1.0F, 1.0F, 1.0F}}};
 };
 
-// Throws AssignError for a bad geometry, a negative min_radius or min_overlap outside (0, 1).
+// Throws AssignError for a bad geometry, a negative min_radius, min_overlap outside (0, 1) or a
+// size prior that is not finite and positive.
 void validate(const AssignConfig& config);
 
 // The regression target of one box label: written at pixel of the maps.

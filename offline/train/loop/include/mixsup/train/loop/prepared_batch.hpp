@@ -3,6 +3,7 @@
 // pillarised and assigned; then the samples of each replica concatenated into one set of
 // network inputs (pillar indices offset, canvas index = position in the replica).
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -19,6 +20,12 @@ namespace mixsup::train {
 
 // The head geometry of a detector config (what assignment draws on).
 [[nodiscard]] HeadGeometry head_geometry(const detectors::Config& config) noexcept;
+
+// The assignment that trains a detector of this config: its head geometry and size prior (so
+// the targets are what its decode_box inverts), with the given min radius per class.
+[[nodiscard]] AssignConfig assign_config_for(
+    const detectors::Config& config,
+    const std::array<std::int32_t, io::kNumObjectClasses>& min_radius) noexcept;
 
 struct PreparedSample {
   std::vector<float> features;  // kept points x kPointFeatures
