@@ -42,7 +42,7 @@ stop_and_wait() {
 make_data() { "$MIXSUP" sim --out "$WORK/data" --frames "${1:-10}" --seed 4242 > "$WORK/sim.log"; }
 
 start_node() {
-  "$NODE" --weights "$WEIGHTS" --domain "$DOMAIN" --status-period 5 "$@" \
+  "$NODE" --weights "$WEIGHTS" --domain "$DOMAIN" --status-period "${STATUS_PERIOD:-5}" "$@" \
     > "$WORK/node.out" 2> "$WORK/node.err" &
   node_pid=$!
   pids+=("$node_pid")

@@ -39,6 +39,7 @@ struct ListenArgs {
   std::uint32_t max_objects = 500;
   double wait_publishers = 0.0;
   bool quiet = false;
+  bool status = false;  // the node's NodeStatus topic instead of DetectedObjects
 };
 
 struct Received {
@@ -114,7 +115,85 @@ void write_results(const ListenArgs& a, const std::vector<Received>& got) {
   std::printf("\n");
 }
 
+// Until the time is up or a publisher matched; then says how many matched (the tests wait on
+// that line).
+void wait_for_publishers(const dds::Reader& reader, double seconds) {
+  if (seconds <= 0.0) {
+    return;
+  }
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (reader.matched_writers() == 0 && std::chrono::steady_clock::now() < until &&
+         !stop_requested()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::fprintf(stderr, "listen: %d publisher(s) matched\n", reader.matched_writers());
+}
+
+[[nodiscard]] bool time_is_up(const ListenArgs& a, std::chrono::steady_clock::time_point start) {
+  return a.duration > 0.0 &&
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >=
+             a.duration;
+}
+
+void print_status(const char* prefix, const dds::NodeStatusMsg& s) {
+  std::printf(
+      "%sframes_in %llu frames_out %llu frames_dropped %llu clouds_rejected %llu input_hz %.1f "
+      "output_hz %.1f latency_p50_ms %.1f latency_p99_ms %.1f drops \"%s\"\n",
+      prefix, static_cast<unsigned long long>(s.frames_in),
+      static_cast<unsigned long long>(s.frames_out),
+      static_cast<unsigned long long>(s.frames_dropped),
+      static_cast<unsigned long long>(s.clouds_rejected), static_cast<double>(s.input_hz),
+      static_cast<double>(s.output_hz), static_cast<double>(s.latency_p50_ms),
+      static_cast<double>(s.latency_p99_ms), s.drops != nullptr ? s.drops : "");
+  std::fflush(stdout);
+}
+
+// The node's status topic: one line per sample, and the last one again at the end (scripts
+// read that line).
+void run_listen_status(const ListenArgs& a) {
+  if (!a.out.empty() || !a.manifest.empty() || !a.data.empty()) {
+    throw std::runtime_error(
+        "--status prints the node's status: --out, --manifest and --data "
+        "are for detections");
+  }
+  DdsEndpoint ep =
+      open_endpoint(a.domain, dds::TypeSupport<dds::NodeStatusMsg>::descriptor(), a.topic);
+  dds::Reader reader;
+  // The node writes its status best-effort, depth 1; a reliable reader would not match it.
+  check(dds::Reader::create(ep.participant, ep.topic, {.reliable = false, .depth = 8}, reader),
+        "NodeStatus reader");
+  dds::Sample<dds::NodeStatusMsg> sample;
+  std::fprintf(stderr, "listen: subscribed to %s on domain %u\n",
+               dds::Topic::dds_topic_name(a.topic).c_str(), a.domain);
+  wait_for_publishers(reader, a.wait_publishers);
+  std::size_t got = 0;
+  const auto start = std::chrono::steady_clock::now();
+  dds_sample_info_t info{};
+  while (!stop_requested() && (a.count == 0 || got < a.count) && !time_is_up(a, start)) {
+    if (!reader.wait(100'000'000)) {
+      continue;
+    }
+    while (reader.take_one(sample.ptr(), info) > 0) {
+      if (!info.valid_data) {
+        continue;
+      }
+      ++got;
+      if (!a.quiet) {
+        print_status("listen: status ", sample.get());
+      }
+    }
+  }
+  std::printf("listen: received %zu NodeStatus\n", got);
+  if (got > 0) {
+    print_status("listen: last status ", sample.get());
+  }
+}
+
 void run_listen(const ListenArgs& a) {
+  if (a.status) {
+    run_listen_status(a);
+    return;
+  }
   if (!a.manifest.empty() && a.out.empty()) {
     throw std::runtime_error("--manifest names result files: give --out DIR as well");
   }
@@ -129,26 +208,13 @@ void run_listen(const ListenArgs& a) {
   std::vector<detectors::Detection> dets(a.max_objects);
   std::fprintf(stderr, "listen: subscribed to %s on domain %u\n",
                dds::Topic::dds_topic_name(a.topic).c_str(), a.domain);
-  if (a.wait_publishers > 0.0) {
-    const auto until =
-        std::chrono::steady_clock::now() + std::chrono::duration<double>(a.wait_publishers);
-    while (reader.matched_writers() == 0 && std::chrono::steady_clock::now() < until &&
-           !stop_requested()) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    std::fprintf(stderr, "listen: %d publisher(s) matched\n", reader.matched_writers());
-  }
+  wait_for_publishers(reader, a.wait_publishers);
 
   std::vector<Received> got;
   std::size_t objects = 0;
   const auto start = std::chrono::steady_clock::now();
   dds_sample_info_t info{};
-  while (!stop_requested() && (a.count == 0 || got.size() < a.count)) {
-    if (a.duration > 0.0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >=
-            a.duration) {
-      break;
-    }
+  while (!stop_requested() && (a.count == 0 || got.size() < a.count) && !time_is_up(a, start)) {
     if (!reader.wait(100'000'000)) {
       continue;
     }
@@ -192,8 +258,8 @@ void add_listen(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "listen", "Subscribe to DetectedObjects on DDS; print them and write KITTI result files");
   auto a = std::make_shared<ListenArgs>();
-  cmd->add_option("--topic", a->topic, "ROS 2 topic (on the wire: rt/<topic>)")
-      ->capture_default_str();
+  auto* topic = cmd->add_option("--topic", a->topic, "ROS 2 topic (on the wire: rt/<topic>)")
+                    ->capture_default_str();
   cmd->add_option("--domain", a->domain, "DDS domain id")->capture_default_str();
   cmd->add_option("--duration", a->duration, "Stop after this many seconds (0: at a signal)");
   cmd->add_option("--count", a->count, "Stop after this many messages (0: no limit)");
@@ -207,7 +273,13 @@ void add_listen(CLI::App& app) {
   cmd->add_option("--wait-publishers", a->wait_publishers,
                   "Seconds to wait for a publisher before listening (then says how many matched)");
   cmd->add_flag("--quiet", a->quiet, "No line per message");
-  cmd->callback([a] {
+  cmd->add_flag("--status", a->status,
+                "Read mixsup-node's status (mixsup_msgs/NodeStatus, topic /mixsup/status unless "
+                "--topic) instead of detections");
+  cmd->callback([a, topic] {
+    if (a->status && topic->count() == 0) {
+      a->topic = "/mixsup/status";
+    }
     install_stop_handlers();
     run_listen(*a);
   });

@@ -269,7 +269,7 @@ void Node::publish_status(const NodeCounts& now, const NodeCounts& before, doubl
                s.header.stamp);
   s.frames_in = now.clouds_taken;
   s.frames_out = now.published;
-  s.frames_dropped = now.pipeline.base.frames.dropped() + now.clouds_no_slot;
+  s.frames_dropped = frames_dropped(now);
   s.clouds_rejected = now.clouds_rejected;
   const double dt = seconds > 0.0 ? seconds : 1.0;
   s.input_hz = static_cast<float>(static_cast<double>(now.clouds_taken - before.clouds_taken) / dt);

@@ -22,6 +22,11 @@ double rate(std::uint64_t now, std::uint64_t before, double seconds) {
 
 }  // namespace
 
+std::uint64_t frames_dropped(const NodeCounts& c) noexcept {
+  return c.pipeline.base.frames.dropped() + c.clouds_no_slot + c.pipeline.frames_network_failed +
+         c.publish_failed;
+}
+
 std::string drops_text(const NodeCounts& c) {
   std::string out;
   auto add = [&](const char* what, std::uint64_t n) {
@@ -82,14 +87,12 @@ std::string Node::report(const NodeCounts& c) {
       static_cast<unsigned long long>(c.take_to_publish.count), drops_text(c).c_str());
   out += buf;
   // One machine-readable line for scripts and tests.
-  const runtime::QueueCounts& f = c.pipeline.base.frames;
-  std::snprintf(
-      buf, sizeof buf, "node totals: taken=%llu refused=%llu dropped=%llu published=%llu\n",
-      static_cast<unsigned long long>(c.clouds_taken),
-      static_cast<unsigned long long>(c.clouds_rejected),
-      static_cast<unsigned long long>(f.dropped() + c.clouds_no_slot +
-                                      c.pipeline.frames_network_failed + c.publish_failed),
-      static_cast<unsigned long long>(c.published));
+  std::snprintf(buf, sizeof buf,
+                "node totals: taken=%llu refused=%llu dropped=%llu published=%llu\n",
+                static_cast<unsigned long long>(c.clouds_taken),
+                static_cast<unsigned long long>(c.clouds_rejected),
+                static_cast<unsigned long long>(frames_dropped(c)),
+                static_cast<unsigned long long>(c.published));
   out += buf;
   return out;
 }
