@@ -22,6 +22,7 @@ mixsup_library(mixsup_train_assign ROOM offline
     assign/src/gt_database.cpp
     assign/src/head_geometry.cpp
     assign/src/loss.cpp
+    assign/src/object_noise.cpp
     assign/src/sample.cpp
   DEPS mixsup::geometry mixsup::dataset mixsup::labels)
 add_library(mixsup::train_assign ALIAS mixsup_train_assign)

@@ -139,6 +139,9 @@ void add_train(CLI::App& app) {
                   "Stop after this many steps of this invocation (resume later)");
   cmd->add_flag("--no-augment", a->no_augment, "No augmentation at all");
   cmd->add_flag("--no-copy-paste", a->no_copy_paste, "Global augmentation only");
+  cmd->add_flag("--object-noise", o.augment.object_noise.enabled,
+                "Move and turn every box label with its points a little (SECOND's "
+                "ground-truth noise: N(0, 0.25 m) per BEV axis, U[-9, 9] degrees)");
   cmd->callback([a] { run_train(*a); });
 }
 

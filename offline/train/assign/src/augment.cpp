@@ -73,6 +73,9 @@ AugmentReport augment(const AugmentConfig& config, const GtDatabase* database, l
   if (config.copy_paste && database != nullptr) {
     r.paste = copy_paste(*database, config.paste, rng, sample);
   }
+  if (config.object_noise.enabled) {
+    r.object_noise = apply_object_noise(config.object_noise, rng, sample);
+  }
   r.transform = draw_global_transform(config.global, rng);
   apply_global_transform(r.transform, sample);
   return r;

@@ -5,5 +5,6 @@ mixsup_test(train_assign_test
     augment_test.cpp
     gt_database_test.cpp
     loss_test.cpp
+    object_noise_test.cpp
   DEPS mixsup::train_assign mixsup::labels mixsup::geometry mixsup::dataset
   LABELS offline)

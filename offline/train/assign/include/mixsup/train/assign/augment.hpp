@@ -1,12 +1,14 @@
 #pragma once
-// Training augmentation: copy-paste (gt_database.hpp), then CenterPoint's global flip,
-// rotation and scaling of the whole sample. Every draw comes from the caller's labels::Rng
-// (std::mt19937_64 with our own uniform mapping), so a seed gives the same sample everywhere.
+// Training augmentation: copy-paste (gt_database.hpp), per-object noise when enabled
+// (object_noise.hpp), then CenterPoint's global flip, rotation and scaling of the whole sample.
+// Every draw comes from the caller's labels::Rng (std::mt19937_64 with our own uniform mapping), so
+// a seed gives the same sample everywhere.
 
 #include <numbers>
 
 #include "mixsup/labels/random.hpp"
 #include "mixsup/train/assign/gt_database.hpp"
+#include "mixsup/train/assign/object_noise.hpp"
 #include "mixsup/train/assign/sample.hpp"
 
 namespace mixsup::train {
@@ -42,15 +44,18 @@ void apply_global_transform(const GlobalTransform& transform, Sample& sample);
 struct AugmentConfig {
   bool copy_paste = true;
   PasteConfig paste{};
+  ObjectNoiseConfig object_noise{};
   GlobalAugmentConfig global{};
 };
 
 struct AugmentReport {
   PasteReport paste{};
+  ObjectNoiseReport object_noise{};
   GlobalTransform transform{};
 };
 
-// Copy-paste (when enabled and database is not null), then the global transform.
+// Copy-paste (when enabled and database is not null), object noise (when enabled; pasted
+// boxes are box labels by then, so they move too), then the global transform.
 AugmentReport augment(const AugmentConfig& config, const GtDatabase* database, labels::Rng& rng,
                       Sample& sample);
 
