@@ -58,6 +58,35 @@ Parts truck(Rng& rng) {
   return parts;
 }
 
+// A box trailer on one axle with its drawbar: a car's footprint, lower and without a cabin.
+Parts trailer(Rng& rng) {
+  const double l = rng.uniform(2.4, 3.4);
+  const double w = rng.uniform(1.45, 1.8);
+  const double bed = 0.55;
+  const double side = rng.uniform(0.35, 0.9);
+  const Material body = colour(rng, 0.2, 0.8);
+  Parts parts;
+  parts.push_back(make_box(pose_at({0.0, 0.0, bed + side / 2.0}), {l, w, side}, body, kClutter));
+  parts.push_back(make_box(pose_at({l / 2.0 + 0.6, 0.0, bed}), {1.2, 0.08, 0.08}, body, kClutter));
+  add_wheels(parts, l, w, 0.28, 1);
+  return parts;
+}
+
+// A builder's skip: a steel bin of a small car's size standing on the road.
+Parts skip(Rng& rng) {
+  const double l = rng.uniform(3.0, 4.2);
+  const double w = rng.uniform(1.6, 1.9);
+  const double h = rng.uniform(1.0, 1.5);
+  const Material steel = colour(rng, 0.3, 0.8);
+  Parts parts;
+  parts.push_back(make_box(pose_at({0.0, 0.0, 0.05 + h / 2.0}), {l, w, h}, steel, kClutter));
+  for (const double sx : {-1.0, 1.0}) {  // the lifting lugs at its ends
+    parts.push_back(make_box(pose_at({sx * (l / 2.0 + 0.05), 0.0, 0.7 * h}), {0.1, 0.9 * w, 0.15},
+                             steel, kClutter));
+  }
+  return parts;
+}
+
 }  // namespace
 
 Parts build_clutter(Clutter kind, Rng& rng) {
@@ -154,6 +183,10 @@ Parts build_clutter(Clutter kind, Rng& rng) {
       return van(rng);
     case Clutter::truck:
       return truck(rng);
+    case Clutter::trailer:
+      return trailer(rng);
+    case Clutter::skip:
+      return skip(rng);
   }
   return parts;
 }

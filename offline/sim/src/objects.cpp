@@ -83,8 +83,12 @@ Primitive rod(const Vector3d& a, const Vector3d& b, double thickness, Material m
   return make_box(axis_pose(0.5 * (a + b), ab), Vector3d(thickness, thickness, ab.norm()), m, cls);
 }
 
-Parts build_car(Rng& rng) {
+Parts build_car(Rng& rng, double variety) {
   constexpr auto kCls = io::PointClass::car;
+  // Drawn first and only when asked for, so that a world without variety is unchanged.
+  const CarStyle style = variety > 0.0 && rng.bernoulli(variety)
+                             ? static_cast<CarStyle>(rng.uniform_int(1, 3))
+                             : CarStyle::saloon;
   // KITTI Car statistics (mean, sd): l 3.88 / 0.43, w 1.63 / 0.10, h 1.53 / 0.14.
   const double l = rng.normal_clamped(3.9, 0.40, 3.2, 5.0);
   const double w = rng.normal_clamped(1.62, 0.10, 1.4, 1.9);
@@ -93,22 +97,48 @@ Parts build_car(Rng& rng) {
   const Material glass{0.08F, 0.4F};
   const Material tire{0.05F, 0.2F};
   const Material plate{0.9F, 0.0F};
-  const double clearance = rng.uniform(0.15, 0.24);
-  const double belt = h * rng.uniform(0.52, 0.62);  // top of the body, bottom of the windows
+  double clearance = rng.uniform(0.15, 0.24);
+  double belt = h * rng.uniform(0.52, 0.62);  // top of the body, bottom of the windows
   const double roof = 0.05;
-  const double cabin_l = l * rng.uniform(0.42, 0.58);
+  double cabin_l = l * rng.uniform(0.42, 0.58);
   const double cabin_w = w * rng.uniform(0.82, 0.9);
-  const double cabin_x = l * rng.uniform(-0.14, 0.04);  // cabins sit rearwards of centre
+  double cabin_x = l * rng.uniform(-0.14, 0.04);  // cabins sit rearwards of centre
   const double r = rng.uniform(0.29, 0.34);
   const double axle = l / 2.0 - rng.uniform(0.65, 0.9);
+  if (style == CarStyle::estate || style == CarStyle::suv) {
+    // The cabin runs to the tail: a hatchback, an estate or an SUV; an SUV sits higher.
+    if (style == CarStyle::suv) {
+      clearance = rng.uniform(0.24, 0.32);
+      belt = h * rng.uniform(0.58, 0.66);
+    }
+    cabin_l = l * rng.uniform(0.58, 0.7);
+    cabin_x = -0.5 * (l - cabin_l) + l * rng.uniform(0.02, 0.05);
+  }
 
   Parts parts;
   parts.push_back(make_box(pose_at({0.0, 0.0, 0.5 * (clearance + belt)}), {l, w, belt - clearance},
                            body, kCls));
-  parts.push_back(make_box(pose_at({cabin_x, 0.0, 0.5 * (belt + h - roof)}),
-                           {cabin_l, cabin_w, h - roof - belt}, glass, kCls));
-  parts.push_back(
-      make_box(pose_at({cabin_x, 0.0, h - 0.5 * roof}), {cabin_l, cabin_w, roof}, body, kCls));
+  if (style == CarStyle::open_top) {
+    // A convertible with its roof down: a windscreen, and the seats and occupants' heads that
+    // rays reach through the open top.
+    const double screen_x = cabin_x + 0.5 * cabin_l;
+    parts.push_back(make_box(pose_at({screen_x, 0.0, 0.5 * (belt + h)}), {0.06, cabin_w, h - belt},
+                             glass, kCls));
+    const Material seat{0.15F, 0.0F};
+    for (const double sy : {-0.25, 0.25}) {
+      const Vector3d back(screen_x - 0.75, sy * w, belt + 0.12);
+      parts.push_back(make_box(pose_at(back), {0.12, 0.45, 0.5}, seat, kCls));
+      if (sy < 0.0 || rng.bernoulli(0.5)) {  // the driver, and sometimes a passenger
+        parts.push_back(make_ellipsoid(pose_at(back + Vector3d(0.15, 0.0, 0.4)),
+                                       Vector3d(0.1, 0.09, 0.12), {0.35F, 0.0F}, kCls));
+      }
+    }
+  } else {
+    parts.push_back(make_box(pose_at({cabin_x, 0.0, 0.5 * (belt + h - roof)}),
+                             {cabin_l, cabin_w, h - roof - belt}, glass, kCls));
+    parts.push_back(
+        make_box(pose_at({cabin_x, 0.0, h - 0.5 * roof}), {cabin_l, cabin_w, roof}, body, kCls));
+  }
   for (const double sx : {-1.0, 1.0}) {
     for (const double sy : {-1.0, 1.0}) {
       parts.push_back(wheel({sx * axle, sy * (w / 2.0 - 0.11), r}, r, 0.2, tire, kCls));
@@ -119,10 +149,15 @@ Parts build_car(Rng& rng) {
   return parts;
 }
 
-Parts build_pedestrian(Rng& rng) {
+Parts build_pedestrian(Rng& rng, double variety) {
   constexpr auto kCls = io::PointClass::pedestrian;
+  const PedestrianStyle style = variety > 0.0 && rng.bernoulli(variety)
+                                    ? static_cast<PedestrianStyle>(rng.uniform_int(1, 2))
+                                    : PedestrianStyle::adult;
   // KITTI Pedestrian statistics: h 1.76 / 0.11; l and w (0.84, 0.66) come from stride and arms.
-  const double h = rng.normal_clamped(1.75, 0.10, 1.45, 2.05);
+  // KITTI labels children as pedestrians too.
+  const double h = style == PedestrianStyle::child ? rng.normal_clamped(1.25, 0.12, 1.0, 1.45)
+                                                   : rng.normal_clamped(1.75, 0.10, 1.45, 2.05);
   const double k = h / 1.75;
   const double build = rng.uniform(0.85, 1.2);
   const Material top{static_cast<float>(rng.uniform(0.12, 0.6)), 0.0F};
@@ -154,6 +189,14 @@ Parts build_pedestrian(Rng& rng) {
   parts.push_back(make_ellipsoid(axis_pose(0.5 * (pelvis + neck), torso_axis),
                                  Vector3d(0.12 * build, 0.19 * build * k, 0.5 * torso_axis.norm()),
                                  top, kCls));
+  if (style == PedestrianStyle::long_coat) {
+    // A coat to below the knees hides the legs' shape down to the shins.
+    const Vector3d hem(0.0, 0.0, 0.28 * h);
+    const Vector3d waist = pelvis + Vector3d(0.0, 0.0, 0.12 * h);
+    parts.push_back(make_ellipsoid(
+        axis_pose(0.5 * (hem + waist), waist - hem),
+        Vector3d(0.17 * build, 0.23 * build * k, 0.5 * (waist - hem).norm()), top, kCls));
+  }
   const double head_r = 0.105 * k;
   parts.push_back(make_ellipsoid(pose_at(neck + Vector3d(0.03, 0.0, h - shoulder_z - head_r)),
                                  Vector3d(head_r, 0.9 * head_r, 1.1 * head_r), skin, kCls));
@@ -211,8 +254,11 @@ Bicycle build_bicycle(Rng& rng, double s, io::PointClass cls) {
   return b;
 }
 
-Parts build_cyclist(Rng& rng) {
+Parts build_cyclist(Rng& rng, double variety) {
   constexpr auto kCls = io::PointClass::cyclist;
+  const CyclistStyle style = variety > 0.0 && rng.bernoulli(variety)
+                                 ? static_cast<CyclistStyle>(rng.uniform_int(1, 2))
+                                 : CyclistStyle::leaning;
   // KITTI Cyclist statistics: l 1.76 / 0.18, w 0.60 / 0.12, h 1.74 / 0.09.
   const double s = rng.normal_clamped(1.0, 0.06, 0.86, 1.15);
   Bicycle bike = build_bicycle(rng, s, kCls);
@@ -224,7 +270,15 @@ Parts build_cyclist(Rng& rng) {
   const double bar_w = bike.bar_w;
   Parts parts = std::move(bike.parts);
 
-  const double lean = rng.uniform(0.35, 0.85);  // from upright to racing
+  // From sitting up to racing; an upright rider sits straight on a town bicycle.
+  const double lean =
+      style == CyclistStyle::upright ? rng.uniform(0.05, 0.3) : rng.uniform(0.35, 0.85);
+  if (style == CyclistStyle::carrier) {
+    // A box or a child seat on a rack over the rear wheel.
+    const Vector3d rack(-0.42 * s, 0.0, 0.8 * s + 0.12);
+    parts.push_back(make_box(pose_at(rack), {0.38 * s, 0.34, rng.uniform(0.2, 0.4)},
+                             {static_cast<float>(rng.uniform(0.1, 0.6)), 0.0F}, kCls));
+  }
   const Vector3d hip = seat + Vector3d(0.0, 0.0, 0.08 * s);
   const Vector3d neck = hip + 0.58 * s * Vector3d(std::sin(lean), 0.0, std::cos(lean));
   parts.push_back(make_ellipsoid(axis_pose(0.5 * (hip + neck), neck - hip),

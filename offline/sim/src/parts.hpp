@@ -24,10 +24,14 @@ using Parts = std::vector<Primitive>;
 [[nodiscard]] Primitive rod(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double thickness,
                             Material m, io::PointClass cls);
 
-// Label classes; sizes follow KITTI's distributions (README).
-[[nodiscard]] Parts build_car(Rng& rng);
-[[nodiscard]] Parts build_pedestrian(Rng& rng);
-[[nodiscard]] Parts build_cyclist(Rng& rng);
+// Label classes; sizes follow KITTI's distributions (README). With probability variety an object
+// takes one of its rarer forms (uniformly); variety 0 draws nothing for it.
+enum class CarStyle { saloon, estate, suv, open_top };
+enum class PedestrianStyle { adult, child, long_coat };
+enum class CyclistStyle { leaning, upright, carrier };
+[[nodiscard]] Parts build_car(Rng& rng, double variety = 0.0);
+[[nodiscard]] Parts build_pedestrian(Rng& rng, double variety = 0.0);
+[[nodiscard]] Parts build_cyclist(Rng& rng, double variety = 0.0);
 
 // A bicycle of scale s (1: KITTI's mean cyclist) and where a rider's body meets it. Without a
 // rider it is clutter: KITTI labels only ridden bicycles as cyclists.
@@ -53,7 +57,9 @@ enum class Clutter {
   statue,
   bicycles,
   van,
-  truck
+  truck,
+  trailer,
+  skip
 };
 inline constexpr Clutter kPedestrianSized[] = {
     Clutter::bin,     Clutter::bollard,        Clutter::mailbox,
@@ -61,6 +67,8 @@ inline constexpr Clutter kPedestrianSized[] = {
 inline constexpr Clutter kStreetClutter[] = {
     Clutter::bin,   Clutter::bollard,        Clutter::mailbox, Clutter::hydrant,
     Clutter::bench, Clutter::ticket_machine, Clutter::statue,  Clutter::bicycles};
+// Car-sized look-alikes: a box trailer and a builder's skip (only in worlds with variety).
+inline constexpr Clutter kCarSized[] = {Clutter::van, Clutter::trailer, Clutter::skip};
 [[nodiscard]] Parts build_clutter(Clutter kind, Rng& rng);
 
 // Static background.

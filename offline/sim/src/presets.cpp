@@ -7,7 +7,7 @@
 namespace mixsup::sim {
 namespace {
 
-constexpr std::array<std::string_view, 3> kNames{"default", "easy", "dense"};
+constexpr std::array<std::string_view, 4> kNames{"default", "easy", "dense", "varied"};
 
 }  // namespace
 
@@ -47,6 +47,15 @@ ScenePreset preset(std::string_view name) {
     p.clutter_per_100m = 20.0;
     p.lookalike_probability = 0.8;
     p.group_probability = 0.5;
+    return p;
+  }
+  if (name == "varied") {
+    // default's counts with more variety in what the classes and their look-alikes look like:
+    // harder in semantics. Sizes stay KITTI's, but for children (smaller pedestrians).
+    p.variety = 0.4;
+    p.car_lookalikes = {2, 5};
+    p.clutter_per_100m = 16.0;
+    p.lookalike_probability = 0.8;
     return p;
   }
   std::string valid;

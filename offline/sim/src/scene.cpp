@@ -97,7 +97,9 @@ class World {
     }
     const Parts world = placed(parts, x, y, yaw);
     const geometry::Box box = tight_box(world, yaw);
-    if (!free(box, 0.25)) {
+    // The box centre, not the placement origin, must be in range: they differ for a walking
+    // pedestrian or a loaded bicycle.
+    if (std::hypot(box.x, box.y) > range || !free(box, 0.25)) {
       return false;
     }
     take(box);
@@ -312,7 +314,7 @@ Spot vehicle_spot(Rng& rng, const RoadFrame& rf, double w, bool parked) {
 void place_cars(World& w, const ScenePreset& preset, const std::vector<RoadFrame>& roads, int n) {
   Rng& rng = w.rng();
   for (int i = 0; i < n; ++i) {
-    const Parts car = detail::build_car(rng);
+    const Parts car = detail::build_car(rng, preset.variety);
     const double width = tight_box(car, 0.0).w;
     for (int t = 0; t < kTries; ++t) {
       const RoadFrame& rf = pick_road(rng, roads, 0.75);
@@ -326,9 +328,14 @@ void place_cars(World& w, const ScenePreset& preset, const std::vector<RoadFrame
                  rng.uniform(-kPi, kPi));
       }
       if (w.try_object(io::ObjectType::car, car, s.x, s.y, s.yaw, preset.object_range)) {
-        // A van or truck parked just ahead or behind: car-sized clutter beside a car.
+        // A van (or, in a world with variety, a trailer or a skip) parked just ahead or behind:
+        // car-sized clutter beside a car.
         if (mode >= 0.45 && mode < 0.9 && rng.bernoulli(0.5 * preset.lookalike_probability)) {
-          const Parts van = detail::build_clutter(Clutter::van, rng);
+          const Clutter kind =
+              preset.variety > 0.0
+                  ? detail::kCarSized[rng.uniform_int(0, std::size(detail::kCarSized) - 1)]
+                  : Clutter::van;
+          const Parts van = detail::build_clutter(kind, rng);
           const double gap = (rng.bernoulli(0.5) ? 1.0 : -1.0) * rng.uniform(5.5, 8.0);
           w.try_background(van, s.x + gap * std::cos(s.yaw), s.y + gap * std::sin(s.yaw), s.yaw,
                            0.25);
@@ -339,11 +346,13 @@ void place_cars(World& w, const ScenePreset& preset, const std::vector<RoadFrame
   }
 }
 
-void place_vans(World& w, const std::vector<RoadFrame>& roads, int n) {
+// Vans and trucks, or (car_sized) trailers and skips, parked or on the move.
+void place_vans(World& w, const std::vector<RoadFrame>& roads, int n, bool car_sized = false) {
   Rng& rng = w.rng();
   for (int i = 0; i < n; ++i) {
-    const Parts van =
-        detail::build_clutter(rng.bernoulli(0.3) ? Clutter::truck : Clutter::van, rng);
+    const Clutter kind = car_sized ? (rng.bernoulli(0.5) ? Clutter::trailer : Clutter::skip)
+                                   : (rng.bernoulli(0.3) ? Clutter::truck : Clutter::van);
+    const Parts van = detail::build_clutter(kind, rng);
     const double width = tight_box(van, 0.0).w;
     for (int t = 0; t < kTries; ++t) {
       const Spot s = vehicle_spot(rng, pick_road(rng, roads, 0.75), width, rng.bernoulli(0.7));
@@ -379,7 +388,7 @@ void place_cyclists(World& w, const ScenePreset& preset, const std::vector<RoadF
                     int n) {
   Rng& rng = w.rng();
   for (int i = 0; i < n; ++i) {
-    const Parts bike = detail::build_cyclist(rng);
+    const Parts bike = detail::build_cyclist(rng, preset.variety);
     for (int t = 0; t < kTries; ++t) {
       const RoadFrame& rf = pick_road(rng, roads, 0.8);
       const RoadBand& b = rf.band;
@@ -413,7 +422,7 @@ void place_pedestrians(World& w, const ScenePreset& preset, const std::vector<Ro
   Rng& rng = w.rng();
   int placed = 0;
   while (placed < n) {
-    const Parts ped = detail::build_pedestrian(rng);
+    const Parts ped = detail::build_pedestrian(rng, preset.variety);
     std::optional<Spot> at;
     for (int t = 0; t < kTries && !at; ++t) {
       const RoadFrame& rf = pick_road(rng, roads, 0.7);
@@ -446,7 +455,7 @@ void place_pedestrians(World& w, const ScenePreset& preset, const std::vector<Ro
       lookalike_near(w, *at, detail::kPedestrianSized);
     }
     if (placed < n && rng.bernoulli(preset.group_probability)) {  // walking side by side
-      const Parts friend_parts = detail::build_pedestrian(rng);
+      const Parts friend_parts = detail::build_pedestrian(rng, preset.variety);
       const double d = rng.uniform(0.7, 1.2) * (rng.bernoulli(0.5) ? 1.0 : -1.0);
       const double yaw = at->yaw + rng.normal(0.0, 0.2);
       if (w.try_object(io::ObjectType::pedestrian, friend_parts, at->x - d * std::sin(at->yaw),
@@ -532,6 +541,9 @@ Scene make_scene(const ScenePreset& preset, std::uint64_t seed) {
   const int n_vans = count(preset.parked_vans);
   place_cars(w, preset, roads, n_cars);
   place_vans(w, roads, n_vans);
+  if (preset.car_lookalikes.max > 0) {  // drawn only when asked for: other worlds stay as they were
+    place_vans(w, roads, count(preset.car_lookalikes), /*car_sized=*/true);
+  }
   place_cyclists(w, preset, roads, n_cyc);
   place_pedestrians(w, preset, roads, n_peds);
   return scene;

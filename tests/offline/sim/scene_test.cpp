@@ -85,7 +85,7 @@ TEST(PresetTest, NamesParseAndUnknownNamesAreListed) {
   }
 }
 
-TEST(SceneTest, ObjectsStandOnTheGroundWithoutOverlapAndWithKittiSizes) {
+struct SceneSums {
   double car_l = 0.0;
   double car_w = 0.0;
   double ped_h = 0.0;
@@ -93,8 +93,16 @@ TEST(SceneTest, ObjectsStandOnTheGroundWithoutOverlapAndWithKittiSizes) {
   int cars = 0;
   int peds = 0;
   int cycs = 0;
-  for (std::uint64_t seed = 10; seed < 16; ++seed) {
-    const ScenePreset p = preset("default");
+  int children = 0;       // pedestrians below the adults' least height (1.45 m)
+  int open_top_cars = 0;  // cars of 10 or more primitives (seats and heads instead of a roof)
+  int loaded_cycles = 0;  // cyclists of 22 primitives (a box on the rack)
+};
+
+// Checks every object of the preset's scenes of seeds [first, last) and sums their sizes
+// (void so that it may ASSERT).
+void check_scenes(const ScenePreset& p, std::uint64_t first, std::uint64_t last, SceneSums& sum) {
+  auto& [car_l, car_w, ped_h, cyc_l, cars, peds, cycs, children, open_top, loaded] = sum;
+  for (std::uint64_t seed = first; seed < last; ++seed) {
     const Scene scene = make_scene(p, seed);
     const int total = static_cast<int>(scene.objects.size());
     EXPECT_GE(total, p.cars.min + p.pedestrians.min + p.cyclists.min) << seed;
@@ -125,14 +133,17 @@ TEST(SceneTest, ObjectsStandOnTheGroundWithoutOverlapAndWithKittiSizes) {
           car_l += o.box.l;
           car_w += o.box.w;
           ++cars;
+          open_top += o.count >= 10 ? 1 : 0;
           break;
         case io::ObjectType::pedestrian:
           ped_h += o.box.h;
           ++peds;
+          children += o.box.h < 1.45F ? 1 : 0;
           break;
         case io::ObjectType::cyclist:
           cyc_l += o.box.l;
           ++cycs;
+          loaded += o.count == 22 ? 1 : 0;
           break;
         default:
           ADD_FAILURE() << "unexpected type";
@@ -147,13 +158,75 @@ TEST(SceneTest, ObjectsStandOnTheGroundWithoutOverlapAndWithKittiSizes) {
                             [](const Primitive& q) { return q.instance >= 0; }),
               static_cast<std::ptrdiff_t>(object_prims));
   }
-  ASSERT_GT(cars, 30);
-  ASSERT_GT(peds, 8);
-  ASSERT_GT(cycs, 4);
-  EXPECT_NEAR(car_l / cars, 3.9, 0.25);
-  EXPECT_NEAR(car_w / cars, 1.62, 0.1);
-  EXPECT_NEAR(ped_h / peds, 1.73, 0.1);
-  EXPECT_NEAR(cyc_l / cycs, 1.76, 0.15);
+}
+
+TEST(SceneTest, ObjectsStandOnTheGroundWithoutOverlapAndWithKittiSizes) {
+  SceneSums s;
+  ASSERT_NO_FATAL_FAILURE(check_scenes(preset("default"), 10, 16, s));
+  ASSERT_GT(s.cars, 30);
+  ASSERT_GT(s.peds, 8);
+  ASSERT_GT(s.cycs, 4);
+  EXPECT_NEAR(s.car_l / s.cars, 3.9, 0.25);
+  EXPECT_NEAR(s.car_w / s.cars, 1.62, 0.1);
+  EXPECT_NEAR(s.ped_h / s.peds, 1.73, 0.1);
+  EXPECT_NEAR(s.cyc_l / s.cycs, 1.76, 0.15);
+  // Without variety every object has its plain form.
+  EXPECT_EQ(s.children, 0);
+  EXPECT_EQ(s.open_top_cars, 0);
+  EXPECT_EQ(s.loaded_cycles, 0);
+}
+
+TEST(SceneTest, VariedWorldHasRarerFormsWithTheSameRules) {
+  const ScenePreset p = preset("varied");
+  SceneSums s;
+  ASSERT_NO_FATAL_FAILURE(check_scenes(p, 10, 22, s));
+  ASSERT_GT(s.cars, 60);
+  ASSERT_GT(s.peds, 30);
+  ASSERT_GT(s.cycs, 10);
+  // A third of the varied cars (variety 0.4, one style in three) have an open top.
+  EXPECT_GT(s.open_top_cars, s.cars / 20) << s.open_top_cars << " of " << s.cars;
+  EXPECT_GT(s.children, 0) << s.peds << " pedestrians";
+  EXPECT_GT(s.loaded_cycles, 0) << s.cycs << " cyclists";
+  EXPECT_NEAR(s.car_l / s.cars, 3.9, 0.25);
+  EXPECT_NEAR(s.car_w / s.cars, 1.62, 0.1);
+  EXPECT_NEAR(s.cyc_l / s.cycs, 1.76, 0.15);
+  const Scene a = make_scene(p, 3);
+  const Scene b = make_scene(p, 3);
+  ASSERT_EQ(a.primitives.size(), b.primitives.size());
+  ASSERT_EQ(a.objects.size(), b.objects.size());
+  for (std::size_t i = 0; i < a.objects.size(); ++i) {
+    EXPECT_EQ(std::memcmp(&a.objects[i].box, &b.objects[i].box, sizeof(geometry::Box)), 0);
+  }
+}
+
+// Car-sized clutter on the road (any background primitive over 2 m long): with no vans and no
+// look-alikes beside cars it can only be a trailer or a skip.
+int car_sized_clutter_on_roads(CountRange lookalikes) {
+  ScenePreset p = preset("default");
+  p.parked_vans = {0, 0};
+  p.lookalike_probability = 0.0;
+  p.car_lookalikes = lookalikes;
+  int n = 0;
+  for (std::uint64_t seed = 40; seed < 44; ++seed) {
+    const Scene scene = make_scene(p, seed);
+    for (const Primitive& q : scene.primitives) {
+      const Eigen::Vector3f size = q.hi - q.lo;
+      const float x = 0.5F * (q.lo.x() + q.hi.x());
+      const float y = 0.5F * (q.lo.y() + q.hi.y());
+      n += q.instance < 0 && q.point_class == io::PointClass::clutter &&
+                   std::max(size.x(), size.y()) > 2.0F &&
+                   surface_at(scene.ground, x, y) == Surface::road
+               ? 1
+               : 0;
+    }
+  }
+  return n;
+}
+
+TEST(SceneTest, CarLookAlikesParkOnTheRoadsOnlyWhenAskedFor) {
+  EXPECT_EQ(car_sized_clutter_on_roads({0, 0}), 0);
+  // 3 per scene, 4 scenes; a few may find no free spot.
+  EXPECT_GE(car_sized_clutter_on_roads({3, 3}), 8);
 }
 
 // Cyclists with and without their look-alikes (parked bicycles off the road beside them): with

@@ -40,6 +40,12 @@ struct ScenePreset {
   double lookalike_probability = 0.5;     // a pedestrian or car gets a look-alike beside it
   double group_probability = 0.3;         // a pedestrian brings a companion
   double max_slope = 0.02;                // ground gradient per axis (dz/dx, dz/dy)
+  // Semantic variety (README "Variety"): the share of label objects in a rarer form (estates,
+  // SUVs, convertibles; children, long coats; upright riders, loaded racks), and car-sized
+  // look-alikes (trailers, skips) parked or driven on the roads. Zero draws nothing, so a world
+  // without them is the same as before they existed.
+  double variety = 0.0;
+  CountRange car_lookalikes{0, 0};
 };
 
 // Valid names, in the order the README lists them.
