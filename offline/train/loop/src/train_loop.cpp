@@ -14,6 +14,7 @@
 #include "mixsup/train/graph_export.hpp"
 #include "mixsup/train/graph_trainer.hpp"
 #include "mixsup/train/loop/prepared_batch.hpp"
+#include "mixsup/train/loop/step_rate.hpp"
 
 #include "parallel.hpp"
 
@@ -176,6 +177,8 @@ TrainResult train_detector(const TrainOptions& o, const TrainingData& data,
   std::vector<std::size_t> order;
   int order_epoch = -1;
   const auto started = std::chrono::steady_clock::now();
+  StepRate rate;
+  rate.mark(0.0, 0);
   std::int64_t done_here = 0;
   double last = 0.0;
   while (step < total) {
@@ -247,10 +250,11 @@ TrainResult train_detector(const TrainOptions& o, const TrainingData& data,
       reg += reg_loss[r];
     }
     log << step << '\t' << epoch << '\t' << last << '\t' << hm << '\t' << reg << '\t' << lr << '\n';
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     if (on_step && (step % o.log_every == 0 || step == total)) {
-      const double per_step = elapsed / static_cast<double>(done_here);
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      rate.mark(elapsed, done_here);
+      const double steps_per_s = rate.steps_per_s();
       on_step({.epoch = epoch,
                .step = step,
                .total_steps = total,
@@ -258,8 +262,8 @@ TrainResult train_detector(const TrainOptions& o, const TrainingData& data,
                .heatmap = hm,
                .regression = reg,
                .lr = lr,
-               .samples_per_s = static_cast<double>(done_here * o.batch_size) / elapsed,
-               .eta_s = per_step * static_cast<double>(total - step)});
+               .samples_per_s = steps_per_s * static_cast<double>(o.batch_size),
+               .eta_s = steps_per_s > 0.0 ? static_cast<double>(total - step) / steps_per_s : 0.0});
     }
     const bool epoch_end = step % per_epoch == 0;
     const bool stopping = o.stop_after_steps.has_value() && done_here >= *o.stop_after_steps;

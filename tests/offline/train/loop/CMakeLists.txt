@@ -11,3 +11,9 @@ mixsup_test(prepared_batch_test
   SOURCES prepared_batch_test.cpp
   DEPS mixsup::train_loop mixsup::detectors
   LABELS offline)
+
+# The progress line's speed is a window over the last intervals, so a stall leaves it.
+mixsup_test(step_rate_test
+  SOURCES step_rate_test.cpp
+  DEPS mixsup::train_loop
+  LABELS offline)

@@ -55,8 +55,8 @@ struct StepReport {
   double heatmap = 0.0;
   double regression = 0.0;
   double lr = 0.0;
-  double samples_per_s = 0.0;
-  double eta_s = 0.0;
+  double samples_per_s = 0.0;  // over the last StepRate::kWindow progress intervals
+  double eta_s = 0.0;          // at that rate
 };
 
 using StepCallback = std::function<void(const StepReport&)>;
