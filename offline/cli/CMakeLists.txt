@@ -17,6 +17,7 @@ mixsup_executable(mixsup ROOM offline
     src/cmd_eval.cpp
     src/cmd_export.cpp
     src/cmd_compare.cpp
+    src/cmd_pseudo.cpp
   DEPS mixsup::kitti mixsup::labels mixsup::render mixsup::sim mixsup::train_loop
        mixsup::train_graph mixsup::model mixsup::detectors mixsup::eval nlohmann_json::nlohmann_json CLI11::CLI11)
 

@@ -11,6 +11,7 @@ mixsup_library(mixsup_labels ROOM offline
     src/label_set.cpp
     src/label_set_file.cpp
     src/noise.cpp
+    src/pseudo_boxes.cpp
     src/random.cpp
     src/three_click.cpp
     src/truth.cpp

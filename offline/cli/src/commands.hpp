@@ -16,6 +16,7 @@ void add_detect(CLI::App& app);
 void add_eval(CLI::App& app);
 void add_export(CLI::App& app);
 void add_compare(CLI::App& app);
+void add_pseudo(CLI::App& app);
 #ifdef MIXSUP_WITH_DDS
 void add_replay(CLI::App& app);
 void add_listen(CLI::App& app);

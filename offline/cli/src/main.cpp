@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   mixsup::cli::add_eval(app);
   mixsup::cli::add_export(app);
   mixsup::cli::add_compare(app);
+  mixsup::cli::add_pseudo(app);
 #ifdef MIXSUP_WITH_DDS
   mixsup::cli::add_replay(app);
   mixsup::cli::add_listen(app);

@@ -92,6 +92,15 @@ std::size_t LabelSet::num_boxes() const noexcept {
   return n;
 }
 
+std::size_t LabelSet::num_pseudo_boxes() const noexcept {
+  std::size_t n = 0;
+  for (const auto& f : frames) {
+    n += static_cast<std::size_t>(std::count_if(f.boxes.begin(), f.boxes.end(),
+                                                [](const BoxLabel& b) { return b.is_pseudo(); }));
+  }
+  return n;
+}
+
 std::size_t LabelSet::num_clusters() const noexcept {
   std::size_t n = 0;
   for (const auto& f : frames) {
@@ -184,7 +193,8 @@ double annotation_cost(std::size_t num_boxes, std::size_t num_clusters, std::siz
 }
 
 double annotation_cost(const LabelSet& set) {
-  return annotation_cost(set.num_boxes(), set.num_clusters(), set.num_objects());
+  const std::size_t pseudo = set.num_pseudo_boxes();
+  return annotation_cost(set.num_boxes() - pseudo, set.num_clusters() + pseudo, set.num_objects());
 }
 
 void check_fits(std::span<const io::Frame> frames, const LabelSet& set) {

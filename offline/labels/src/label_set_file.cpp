@@ -60,6 +60,9 @@ Json frame_json(const FrameLabels& f) {
     jb["object"] = b.object;
     jb["class"] = std::string(io::name(b.cls));
     jb["box"] = floats({b.box.x, b.box.y, b.box.z, b.box.l, b.box.w, b.box.h, b.box.yaw});
+    if (b.is_pseudo()) {
+      jb["pseudo"] = json_float(b.pseudo_score);
+    }
     boxes.push_back(std::move(jb));
   }
   Json clusters = Json::array();
@@ -227,6 +230,13 @@ FrameLabels read_frame(const Reader& r, const Json& j, const std::string& p) {
     if (const auto e = geometry::check_box(b.box); e != geometry::BoxError::none) {
       r.fail(bp + ".box", "is not a valid box: " + std::string(geometry::describe(e)));
     }
+    if (boxes[i].is_object() && boxes[i].contains("pseudo")) {
+      const double score = r.number(boxes[i], bp, "pseudo");
+      if (!(score > 0.0 && score <= 1.0)) {
+        r.fail(bp + ".pseudo", "must be a score in (0, 1], got " + std::to_string(score));
+      }
+      b.pseudo_score = static_cast<float>(score);
+    }
     f.boxes.push_back(b);
   }
   const Json& clusters = r.array(j, p, "clusters");
@@ -274,6 +284,16 @@ void check_summary(const Reader& r, const Json& root, const LabelSet& set) {
                                                 " (truncated or edited file?)");
     }
   }
+  // Written only by self-training, so files without pseudo boxes stay as they always were.
+  const std::uint64_t pseudo =
+      s.contains("pseudo_boxes")
+          ? r.unsigned_int(s, "summary", "pseudo_boxes", std::numeric_limits<std::uint64_t>::max())
+          : 0;
+  if (pseudo != set.num_pseudo_boxes()) {
+    r.fail("summary.pseudo_boxes", "says " + std::to_string(pseudo) + " but the frames hold " +
+                                       std::to_string(set.num_pseudo_boxes()) +
+                                       " (truncated or edited file?)");
+  }
 }
 
 }  // namespace
@@ -289,6 +309,9 @@ std::string label_set_to_json(const LabelSet& set) {
   summary["boxes"] = set.num_boxes();
   summary["clusters"] = set.num_clusters();
   summary["dropped"] = dropped;
+  if (const std::size_t pseudo = set.num_pseudo_boxes(); pseudo > 0) {
+    summary["pseudo_boxes"] = pseudo;
+  }
   summary["cost"] = annotation_cost(set);
   // One frame per line: the file stays diffable and greppable while point-id lists stay compact.
   std::ostringstream out;

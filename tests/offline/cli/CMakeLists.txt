@@ -8,7 +8,7 @@ function(cli_test name regex)
   set_tests_properties(cli.${name} PROPERTIES PASS_REGULAR_EXPRESSION "${regex}" LABELS offline)
 endfunction()
 
-cli_test(help "Subcommands:.*sim.*labels.*stats.*render.*train.*detect.*eval.*export.*compare"
+cli_test(help "Subcommands:.*sim.*labels.*stats.*render.*train.*detect.*eval.*export.*compare.*pseudo"
          --help)
 cli_test(sim_help "--preset.*default" sim --help)
 cli_test(stats_kitti "frames +6.*\\| Car \\| 5 \\|.*\\| Cyclist \\| 1 \\|.*\\| Pedestrian \\| 2 \\|"

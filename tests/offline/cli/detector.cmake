@@ -1,7 +1,7 @@
 # The detector's commands end to end on a tiny synthetic set: labels -> train (stopped, then
-# resumed) -> export -> detect -> eval -> compare -> render with predictions, and the refusal of
-# a bad weights file. A small model config keeps it to seconds (and one thread: qemu-user on
-# the build VMs cannot start threads).
+# resumed) -> export -> detect -> pseudo -> train -> eval -> compare -> render with predictions,
+# and the refusal of a bad weights file. A small model config keeps it to seconds (and one
+# thread: qemu-user on the build VMs cannot start threads).
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 
@@ -27,6 +27,13 @@ if(NOT trained STREQUAL exported)
 endif()
 run("wrote 3 result files" detect --weights ${WORK}/run/weights.mixsupw --data ${WORK}/data
     --out ${WORK}/results)
+# Self-training's label step, then training on its labels. The true boxes stand in for the
+# predictions (label_2 reads as result files of score 1): every cluster becomes a pseudo box
+# that is its object's box (3D IoU 1).
+run("clusters   0\n.*Car +[1-9][0-9]* +1\\.000 +1\\.000 +100\\.0 %" pseudo --data ${WORK}/data
+    --labels ${WORK}/labels.json --results ${WORK}/data/label_2 --out ${WORK}/labels_st.json)
+run("trained [0-9]+ steps" train --data ${WORK}/data --labels ${WORK}/labels_st.json --out
+    ${WORK}/run_st --config ${WORK}/model.json --epochs 1 --batch 2 --threads 1 --log-every 1)
 run("Car.*JSON summary" eval --data ${WORK}/data --results ${WORK}/results)
 run("IoU above Car 0.70.*\\| run \\| Car 3D.*\\| mix \\|" compare --data ${WORK}/data --weights
     ${WORK}/run/weights.mixsupw --run mix=${WORK}/results:${WORK}/labels.json)

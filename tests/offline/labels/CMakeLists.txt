@@ -5,6 +5,7 @@ mixsup_test(labels_test
     cost_test.cpp
     label_set_file_test.cpp
     noise_test.cpp
+    pseudo_boxes_test.cpp
     three_click_test.cpp
   DEPS mixsup::labels
   LABELS offline)

@@ -114,6 +114,7 @@ inline void expect_same(const LabelSet& a, const LabelSet& b) {
     for (std::size_t i = 0; i < x.boxes.size(); ++i) {
       EXPECT_EQ(x.boxes[i].object, y.boxes[i].object);
       EXPECT_EQ(x.boxes[i].cls, y.boxes[i].cls);
+      EXPECT_EQ(x.boxes[i].pseudo_score, y.boxes[i].pseudo_score);
       const auto& p = x.boxes[i].box;
       const auto& q = y.boxes[i].box;
       EXPECT_TRUE(p.x == q.x && p.y == q.y && p.z == q.z && p.l == q.l && p.w == q.w &&

@@ -19,6 +19,11 @@ struct BoxLabel {
   std::uint32_t object = 0;  // index into the frame's io::Frame::objects
   io::ObjectClass cls = io::ObjectClass::car;
   geometry::Box box{};  // LiDAR frame, 7-DoF
+  // 0 for a human label. > 0: a pseudo box of self-training (pseudo_boxes.hpp), the score of
+  // the prediction that replaced the object's cluster; the object was paid for as a cluster.
+  float pseudo_score = 0.0F;
+
+  [[nodiscard]] bool is_pseudo() const noexcept { return pseudo_score > 0.0F; }
 };
 
 struct ClusterLabel {

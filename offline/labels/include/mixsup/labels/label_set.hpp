@@ -60,7 +60,8 @@ struct LabelSet {
   LabelConfig config;
   std::vector<FrameLabels> frames;  // one per input frame, in order
 
-  [[nodiscard]] std::size_t num_boxes() const noexcept;
+  [[nodiscard]] std::size_t num_boxes() const noexcept;         // human and pseudo boxes
+  [[nodiscard]] std::size_t num_pseudo_boxes() const noexcept;  // of them, self-training's
   [[nodiscard]] std::size_t num_clusters() const noexcept;
   [[nodiscard]] std::size_t num_objects() const noexcept;  // N_total
 };
@@ -69,7 +70,8 @@ struct LabelSet {
 [[nodiscard]] LabelSet make_label_set(std::span<const io::Frame> frames, const LabelConfig& config,
                                       std::string dataset = {});
 
-// (N_box + 0.14 * N_cluster) / N_total; 0 for a set without objects.
+// (N_box + 0.14 * N_cluster) / N_total; 0 for a set without objects. For a set, a pseudo box
+// costs what its cluster cost: N_box counts human boxes only, N_cluster includes pseudo boxes.
 [[nodiscard]] double annotation_cost(std::size_t num_boxes, std::size_t num_clusters,
                                      std::size_t num_objects);
 [[nodiscard]] double annotation_cost(const LabelSet& set);
