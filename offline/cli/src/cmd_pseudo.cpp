@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "mixsup/eval/config.hpp"
 #include "mixsup/eval/result_files.hpp"
 #include "mixsup/geometry/iou.hpp"
 #include "mixsup/kitti/dataset.hpp"
@@ -33,12 +34,8 @@ struct PseudoArgs {
   labels::PseudoBoxConfig config;
 };
 
-// The strict IoU of the KITTI table: Car 0.7, Pedestrian and Cyclist 0.5.
-float strict_iou(io::ObjectClass cls) {
-  return cls == io::ObjectClass::car ? 0.7F : 0.5F;
-}
-
 void print_quality(const std::vector<io::Frame>& frames, const labels::LabelSet& set) {
+  const eval::IouThresholds strict = eval::strict_thresholds();
   std::array<std::size_t, io::kNumObjectClasses> count{};
   std::array<std::size_t, io::kNumObjectClasses> good{};
   std::array<double, io::kNumObjectClasses> iou3d{};
@@ -54,7 +51,7 @@ void print_quality(const std::vector<io::Frame>& frames, const labels::LabelSet&
       ++count[k];
       iou3d[k] += v;
       ioubev[k] += geometry::iou_bev(b.box, truth);
-      good[k] += v >= strict_iou(b.cls) ? 1U : 0U;
+      good[k] += static_cast<double>(v) >= strict.box3d[k] ? 1U : 0U;
     }
   }
   std::printf("pseudo boxes against the true boxes of their objects:\n");
