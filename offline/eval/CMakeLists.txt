@@ -8,7 +8,13 @@ mixsup_library(mixsup_eval ROOM offline
   SOURCES
     src/average_precision.cpp
     src/config.cpp
+    src/devkit.cpp
+    src/devkit_files.cpp
+    src/devkit_overlap.cpp
+    src/devkit_report.cpp
+    src/devkit_rows.cpp
     src/evaluate.cpp
+    src/protocol_file.cpp
     src/report.cpp
     src/result_files.cpp
   DEPS mixsup::dataset mixsup::geometry mixsup::kitti

@@ -4,12 +4,16 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <system_error>
 
+#include "mixsup/eval/devkit_files.hpp"
 #include "mixsup/eval/evaluate.hpp"
+#include "mixsup/eval/protocol_file.hpp"
 #include "mixsup/eval/report.hpp"
 #include "mixsup/eval/result_files.hpp"
 #include "mixsup/model/detector_file.hpp"
@@ -27,29 +31,33 @@ struct EvalArgs {
   std::string protocol = "auto";
   bool loose = false;
   std::string min_height = "protocol";
-  std::string dont_care = "image_box";
+  std::string dont_care = "protocol";
   std::size_t limit = 0;
   std::string grid_of;
 };
 
-// Synthetic data sets carry point labels; real KITTI never does.
-bool is_synthetic(const std::filesystem::path& data) {
-  std::error_code ec;
-  return std::filesystem::is_directory(data / "point_labels", ec);
-}
-
-eval::EvalConfig make_config(const EvalArgs& a) {
-  eval::EvalConfig cfg;
-  if (a.protocol == "kitti") {
-    cfg = eval::EvalConfig::kitti();
-  } else if (a.protocol == "synthetic") {
-    cfg = eval::EvalConfig::synthetic();
-  } else if (a.protocol == "auto") {
-    cfg = is_synthetic(a.data) ? eval::EvalConfig::synthetic() : eval::EvalConfig::kitti();
-  } else {
+// --protocol auto: what the data set's eval_protocol.txt says, else kitti. Printed first, so
+// a reader of the table knows which rules made it.
+std::string resolve_protocol(const EvalArgs& a) {
+  if (a.protocol == "kitti" || a.protocol == "synthetic") {
+    std::printf("protocol: %s (--protocol)\n", a.protocol.c_str());
+    return a.protocol;
+  }
+  if (a.protocol != "auto") {
     throw std::invalid_argument("--protocol must be auto, kitti or synthetic, not '" + a.protocol +
                                 "'");
   }
+  if (const std::optional<std::string> p = eval::read_protocol_file(a.data)) {
+    std::printf("protocol: %s (auto: %s/%s)\n", p->c_str(), a.data.c_str(),
+                eval::kProtocolFileName);
+    return *p;
+  }
+  std::printf("protocol: kitti (auto: %s has no %s)\n", a.data.c_str(), eval::kProtocolFileName);
+  return "kitti";
+}
+
+eval::EvalConfig synthetic_config(const EvalArgs& a) {
+  eval::EvalConfig cfg = eval::EvalConfig::synthetic();
   if (a.loose) {
     cfg.iou = eval::loose_thresholds();
   }
@@ -61,18 +69,88 @@ eval::EvalConfig make_config(const EvalArgs& a) {
     throw std::invalid_argument("--min-height must be protocol, on or off, not '" + a.min_height +
                                 "'");
   }
-  if (a.dont_care == "image_box") {
+  if (a.dont_care == "image_box" || a.dont_care == "protocol") {
     cfg.dont_care = eval::DontCareRule::image_box;
   } else if (a.dont_care == "none") {
     cfg.dont_care = eval::DontCareRule::none;
   } else {
-    throw std::invalid_argument("--dont-care must be image_box or none, not '" + a.dont_care + "'");
+    throw std::invalid_argument("--dont-care must be protocol, image_box or none, not '" +
+                                a.dont_care + "'");
   }
   return cfg;
 }
 
+eval::devkit::Options kitti_options(const EvalArgs& a) {
+  eval::devkit::Options o = a.loose ? eval::devkit::Options::loose() : eval::devkit::Options{};
+  if (a.min_height != "protocol" && a.min_height != "on") {
+    throw std::invalid_argument("--min-height " + a.min_height +
+                                ": the KITTI devkit always applies its min-height rule; use "
+                                "--protocol synthetic to turn it off");
+  }
+  if (a.dont_care == "image_box") {
+    o.dont_care_2d_in_3d = true;  // a named difference from the devkit
+  } else if (a.dont_care != "protocol") {
+    throw std::invalid_argument(
+        "--dont-care with --protocol kitti must be protocol (the "
+        "devkit's rule) or image_box, not '" +
+        a.dont_care + "'");
+  }
+  if (!a.grid_of.empty()) {
+    throw std::invalid_argument(
+        "--grid-of works on LiDAR-frame boxes: use it with --protocol synthetic");
+  }
+  return o;
+}
+
+// Fails before any evaluation when the summary could not be written.
+void check_writable(const std::filesystem::path& json) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(json, ec)) {
+    throw std::runtime_error("--json " + json.string() + ": is a directory");
+  }
+  const bool existed = std::filesystem::exists(json, ec);
+  {
+    std::ofstream probe(json, std::ios::app);
+    if (!probe) {
+      throw std::runtime_error("--json " + json.string() + ": cannot be written");
+    }
+  }
+  if (!existed) {
+    std::filesystem::remove(json, ec);
+  }
+}
+
+void run_kitti(const EvalArgs& a, const std::filesystem::path& json) {
+  const eval::devkit::Options options = kitti_options(a);
+  check_writable(json);
+  const eval::devkit::LoadedFrames loaded = eval::devkit::load_frames(a.data, a.results, a.limit);
+  if (loaded.devkit_layout) {
+    std::printf("results: %s (the devkit's RESULTS/data layout)\n", loaded.results_dir.c_str());
+  }
+  if (loaded.missing_files > 0) {
+    std::fprintf(stderr, "mixsup eval: %zu of %zu frames have no result file (no detections)\n",
+                 loaded.missing_files, loaded.frames.size());
+  }
+  if (!loaded.unmatched_files.empty()) {
+    std::fprintf(stderr, "mixsup eval: %zu result files match no frame of %s (first: %s.txt)\n",
+                 loaded.unmatched_files.size(), a.data.c_str(),
+                 loaded.unmatched_files.front().c_str());
+  }
+  const eval::devkit::Result r = eval::devkit::evaluate(loaded.frames, options);
+  std::fputs(eval::devkit::format_table(r).c_str(), stdout);
+  eval::devkit::write_json(json, r);
+  std::printf("\nJSON summary: %s\n", json.c_str());
+}
+
 void run_eval(const EvalArgs& a) {
-  const eval::EvalConfig cfg = make_config(a);
+  const std::filesystem::path json = a.json.empty() ? std::filesystem::path(a.results) / "eval.json"
+                                                    : std::filesystem::path(a.json);
+  if (resolve_protocol(a) == "kitti") {
+    run_kitti(a, json);
+    return;
+  }
+  const eval::EvalConfig cfg = synthetic_config(a);
+  check_writable(json);
   eval::GroundTruth gt = eval::load_ground_truth(a.data, a.limit);
   eval::ResultFolder res = eval::read_result_folder(a.results, gt.ids, gt.calibs);
   if (!a.grid_of.empty()) {
@@ -94,8 +172,6 @@ void run_eval(const EvalArgs& a) {
       eval::evaluate(std::span<const std::vector<io::Object>>(gt.objects),
                      std::span<const std::vector<io::Object>>(res.predictions), cfg);
   std::fputs(eval::format_table(r).c_str(), stdout);
-  const std::filesystem::path json = a.json.empty() ? std::filesystem::path(a.results) / "eval.json"
-                                                    : std::filesystem::path(a.json);
   eval::write_json(json, r);
   std::printf("\nJSON summary: %s\n", json.c_str());
 }
@@ -104,7 +180,7 @@ void run_eval(const EvalArgs& a) {
 
 void add_eval(CLI::App& app) {
   auto* cmd = app.add_subcommand(
-      "eval", "KITTI-style 3D and BEV AP (R40, R11) of KITTI result files against a data set");
+      "eval", "KITTI AP (R40, R11) of KITTI result files against a data set: 2D, AOS, BEV, 3D");
   auto a = std::make_shared<EvalArgs>();
   cmd->add_option("--data", a->data, "Data set folder with the ground truth (KITTI layout)")
       ->required()
@@ -116,9 +192,9 @@ void add_eval(CLI::App& app) {
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--json", a->json, "JSON summary to write (default: RESULTS/eval.json)");
   cmd->add_option("--protocol", a->protocol,
-                  "kitti (difficulty from the 2-D fields, min-height rule), synthetic (the "
-                  "simulator's difficulty, no min-height rule), or auto (synthetic when the data "
-                  "set has point_labels/)")
+                  "kitti (the official devkit's evaluate_object.cpp, rule for rule: 2D, AOS, "
+                  "BEV, 3D), synthetic (the simulator's difficulty, no min-height rule, "
+                  "LiDAR-frame IoU), or auto (what DATA/eval_protocol.txt says, else kitti)")
       ->capture_default_str();
   cmd->add_flag("--loose", a->loose,
                 "Loose IoU thresholds (Car 0.5, Pedestrian 0.25, Cyclist 0.25) instead of 0.7 / "
@@ -127,7 +203,9 @@ void add_eval(CLI::App& app) {
                   "Ignore detections lower than the level's 2-D min height: protocol, on, off")
       ->capture_default_str();
   cmd->add_option("--dont-care", a->dont_care,
-                  "image_box: detections mostly inside a DontCare 2-D box are ignored; none")
+                  "protocol (kitti: the devkit's rule, which in BEV/3D never fires; synthetic: "
+                  "image_box), image_box (detections mostly inside a DontCare 2-D box are "
+                  "ignored, in every metric), none")
       ->capture_default_str();
   cmd->add_option("--grid-of", a->grid_of,
                   "Frozen weights: evaluate only inside that detector's grid (ground truth "

@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "mixsup/eval/protocol_file.hpp"
 #include "mixsup/kitti/dataset.hpp"
 #include "mixsup/kitti/image.hpp"
 #include "mixsup/sim/scene.hpp"
@@ -36,6 +37,9 @@ void run_sim(const SimArgs& a) {
   const sim::ScenePreset preset = sim::preset(a.preset);  // throws naming the valid presets
   const sim::SensorConfig sensor;
   std::filesystem::create_directories(a.out);
+  // Its 2-D boxes are projections of a 360-degree world: `mixsup eval --protocol auto` must
+  // pick the synthetic rules for it.
+  eval::write_protocol_file(a.out, "synthetic");
   Progress progress("sim " + a.preset, a.frames);
   std::size_t points = 0;
   std::size_t objects = 0;

@@ -34,7 +34,35 @@ run("clusters   0\n.*Car +[1-9][0-9]* +1\\.000 +1\\.000 +100\\.0 %" pseudo --dat
     --labels ${WORK}/labels.json --results ${WORK}/data/label_2 --out ${WORK}/labels_st.json)
 run("trained [0-9]+ steps" train --data ${WORK}/data --labels ${WORK}/labels_st.json --out
     ${WORK}/run_st --config ${WORK}/model.json --epochs 1 --batch 2 --threads 1 --log-every 1)
-run("Car.*JSON summary" eval --data ${WORK}/data --results ${WORK}/results)
+# auto: `mixsup sim` wrote eval_protocol.txt, so the synthetic rules; said before the table.
+run("^protocol: synthetic \\(auto: [^\n]*eval_protocol.txt\\).*Car.*JSON summary" eval --data
+    ${WORK}/data --results ${WORK}/results)
+# The devkit's rules: 2D, AOS, BEV and 3D rows; the devkit's own RESULTS/data layout is read.
+file(REMOVE_RECURSE ${WORK}/devkit_layout)
+file(COPY ${WORK}/results/ DESTINATION ${WORK}/devkit_layout/data FILES_MATCHING PATTERN "*.txt")
+run("^protocol: kitti \\(--protocol\\).*RESULTS/data layout.*\\| Car \\| 2D \\|.*\\| Car \\| AOS \\|.*\\| Car \\| 3D \\|.*JSON summary"
+    eval --protocol kitti --data ${WORK}/data --results ${WORK}/devkit_layout --json
+    ${WORK}/kitti.json)
+file(READ ${WORK}/kitti.json kitti_json)
+if(NOT kitti_json MATCHES "\"aos_r40\"")
+  message(FATAL_ERROR "kitti.json has no AOS")
+endif()
+# Clear errors, before any evaluation.
+run_fails("--json .*cannot be written" eval --protocol kitti --data ${WORK}/data --results
+          ${WORK}/results --json ${WORK}/no-such-dir/e.json)
+file(REMOVE_RECURSE ${WORK}/dir_as_file)
+file(COPY ${WORK}/results/ DESTINATION ${WORK}/dir_as_file FILES_MATCHING PATTERN "*.txt")
+file(REMOVE ${WORK}/dir_as_file/000000.txt)
+file(MAKE_DIRECTORY ${WORK}/dir_as_file/000000.txt)
+run_fails("000000.txt: is a directory" eval --protocol kitti --data ${WORK}/data --results
+          ${WORK}/dir_as_file)
+file(REMOVE_RECURSE ${WORK}/both)
+file(COPY ${WORK}/results/ DESTINATION ${WORK}/both FILES_MATCHING PATTERN "*.txt")
+file(MAKE_DIRECTORY ${WORK}/both/data)
+run_fails("both result files .* and a data/ folder" eval --data ${WORK}/data --results ${WORK}/both
+          --protocol kitti)
+run_fails("--grid-of works on LiDAR-frame boxes" eval --protocol kitti --data ${WORK}/data
+          --results ${WORK}/results --grid-of ${WORK}/run/weights.mixsupw)
 run("IoU above Car 0.70.*\\| run \\| Car 3D.*\\| mix \\|" compare --data ${WORK}/data --weights
     ${WORK}/run/weights.mixsupw --run mix=${WORK}/results:${WORK}/labels.json)
 run("IoU above Car 0.50, Pedestrian 0.25.*\\| mix \\|" compare --loose --data ${WORK}/data
