@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "mixsup/eval/evaluate.hpp"
+#include "mixsup/eval/heading.hpp"
 #include "mixsup/eval/result_files.hpp"
 #include "mixsup/labels/label_set.hpp"
 #include "mixsup/labels/label_set_file.hpp"
@@ -77,8 +78,8 @@ void run_compare(const CompareArgs& a) {
   std::string md =
       std::string(iou) +
       "| run | Car 3D | Ped 3D | Cyc 3D | mAP 3D | % of first | Car BEV | Ped BEV | Cyc BEV | "
-      "mAP BEV | % of first | cost "
-      "|\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+      "mAP BEV | % of first | mAOS BEV | Car flips | cost "
+      "|\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   double first_3d = 0.0;
   double first_bev = 0.0;
   for (std::size_t i = 0; i < a.runs.size(); ++i) {
@@ -89,6 +90,21 @@ void run_compare(const CompareArgs& a) {
     const eval::EvalResult r =
         eval::evaluate(std::span<const std::vector<io::Object>>(truth),
                        std::span<const std::vector<io::Object>>(res.predictions), config);
+    std::vector<eval::FrameObjects> frames;
+    for (std::size_t f = 0; f < truth.size(); ++f) {
+      frames.push_back({truth[f], res.predictions[f]});
+    }
+    const auto flips = eval::heading_flips(frames, config);
+    double aos_sum = 0.0;
+    int aos_n = 0;
+    for (io::ObjectClass c : kClasses) {
+      const eval::Curve& curve = r.of(c).curve(eval::Metric::bev, io::Difficulty::moderate);
+      if (curve.defined()) {
+        aos_sum += curve.aos_r40;
+        ++aos_n;
+      }
+    }
+    const double maos = aos_n > 0 ? aos_sum / aos_n : 0.0;
     const labels::LabelSet set = labels::read_label_set(run.labels);
     const double cost = labels::annotation_cost(set);
     const auto ap = [&](io::ObjectClass c, eval::Metric m) {
@@ -108,12 +124,12 @@ void run_compare(const CompareArgs& a) {
     char line[512];
     std::snprintf(line, sizeof line,
                   "| %s | %.2f | %.2f | %.2f | %.2f | %.1f %% | %.2f | %.2f | %.2f | %.2f | "
-                  "%.1f %% | %.3f |\n",
+                  "%.1f %% | %.2f | %.1f %% | %.3f |\n",
                   run.name.c_str(), ap(kClasses[0], eval::Metric::box3d),
                   ap(kClasses[1], eval::Metric::box3d), ap(kClasses[2], eval::Metric::box3d), map3d,
                   pct(map3d, first_3d), ap(kClasses[0], eval::Metric::bev),
                   ap(kClasses[1], eval::Metric::bev), ap(kClasses[2], eval::Metric::bev), mapbev,
-                  pct(mapbev, first_bev), cost);
+                  pct(mapbev, first_bev), maos, 100.0 * flips[0].dense_rate(), cost);
     md += line;
     nlohmann::json j = {{"run", run.name},
                         {"results", run.results},
@@ -122,12 +138,22 @@ void run_compare(const CompareArgs& a) {
                         {"box_labels", set.num_boxes()},
                         {"cluster_labels", set.num_clusters()},
                         {"map_3d_moderate_r40", map3d},
-                        {"map_bev_moderate_r40", mapbev}};
+                        {"map_bev_moderate_r40", mapbev},
+                        {"maos_bev_moderate_r40", maos}};
     for (io::ObjectClass c : kClasses) {
       const std::string n(io::name(c));
       j["ap_3d_moderate_r40"][n] = ap(c, eval::Metric::box3d);
       j["ap_bev_moderate_r40"][n] = ap(c, eval::Metric::bev);
       j["num_gt_moderate"][n] = r.of(c).curve(eval::Metric::box3d, io::Difficulty::moderate).num_gt;
+      j["aos_bev_moderate_r40"][n] =
+          r.of(c).curve(eval::Metric::bev, io::Difficulty::moderate).aos_r40;
+      const eval::HeadingStats& h = flips[static_cast<std::size_t>(c)];
+      j["heading_flips"][n] = {{"matched", h.matched},
+                               {"flipped", h.flipped},
+                               {"rate", h.rate()},
+                               {"matched_20_points", h.matched_dense},
+                               {"flipped_20_points", h.flipped_dense},
+                               {"rate_20_points", h.dense_rate()}};
     }
     out.push_back(j);
   }

@@ -13,6 +13,7 @@
 
 #include "mixsup/eval/devkit_files.hpp"
 #include "mixsup/eval/evaluate.hpp"
+#include "mixsup/eval/heading.hpp"
 #include "mixsup/eval/protocol_file.hpp"
 #include "mixsup/eval/report.hpp"
 #include "mixsup/eval/result_files.hpp"
@@ -172,6 +173,19 @@ void run_eval(const EvalArgs& a) {
       eval::evaluate(std::span<const std::vector<io::Object>>(gt.objects),
                      std::span<const std::vector<io::Object>>(res.predictions), cfg);
   std::fputs(eval::format_table(r).c_str(), stdout);
+  std::vector<eval::FrameObjects> frames;
+  for (std::size_t f = 0; f < gt.objects.size(); ++f) {
+    frames.push_back({gt.objects[f], res.predictions[f]});
+  }
+  const auto flips = eval::heading_flips(frames, cfg);
+  std::printf(
+      "\nheading flips (|yaw error| > 90 degrees) of matched objects, all / >= 20 points:\n");
+  for (int c = 0; c < io::kNumObjectClasses; ++c) {
+    const eval::HeadingStats& h = flips[static_cast<std::size_t>(c)];
+    std::printf("  %-10s %5.1f %% of %zu / %5.1f %% of %zu\n",
+                std::string(io::name(static_cast<io::ObjectClass>(c))).c_str(), 100.0 * h.rate(),
+                h.matched, 100.0 * h.dense_rate(), h.matched_dense);
+  }
   eval::write_json(json, r);
   std::printf("\nJSON summary: %s\n", json.c_str());
 }

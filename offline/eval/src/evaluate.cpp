@@ -32,6 +32,8 @@ struct FrameView {
   std::vector<bool> det_is_class;        // false: another class (min-height rule only)
   std::vector<double> det_score;
   std::vector<double> det_height;  // of the 2-D box
+  std::vector<double> gt_yaw;
+  std::vector<double> det_yaw;
   // [metric][gt]: the detections overlapping the object above the class's threshold, by index.
   std::array<std::vector<std::vector<Match>>, kNumMetrics> matches;
   std::vector<double> dont_care_overlap;  // [dc * num_det + det], criterion "det area"
@@ -87,6 +89,7 @@ FrameView make_view(const FrameObjects& frame, io::ObjectClass cls, const EvalCo
       continue;
     }
     gt.push_back(&o);
+    v.gt_yaw.push_back(static_cast<double>(o.box.yaw));
     v.gt_is_class.push_back(is_class);
     v.gt_level.push_back(config.difficulty == DifficultySource::given ? o.difficulty
                                                                       : kitti::kitti_difficulty(o));
@@ -99,6 +102,7 @@ FrameView make_view(const FrameObjects& frame, io::ObjectClass cls, const EvalCo
     det.push_back(&o);
     v.det_is_class.push_back(*c == cls);
     v.det_score.push_back(static_cast<double>(o.score));
+    v.det_yaw.push_back(static_cast<double>(o.box.yaw));
     v.det_height.push_back(std::fabs(static_cast<double>(o.bbox2d[3]) - o.bbox2d[1]));
   }
   for (int m = 0; m < kNumMetrics; ++m) {
@@ -197,7 +201,7 @@ void collect_tp_scores(const FrameView& v, const Roles& r,
 
 // computeStatistics with compute_fp = true at one score threshold.
 Counts count_at(const FrameView& v, const Roles& r, const std::vector<std::vector<Match>>& matches,
-                double min_iou, double threshold) {
+                double min_iou, double threshold, double& similarity) {
   Counts c;
   const std::size_t nd = v.num_det();
   std::vector<bool> assigned(nd, false);
@@ -231,6 +235,7 @@ Counts count_at(const FrameView& v, const Roles& r, const std::vector<std::vecto
       assigned[idx] = true;
       if (r.gt[i] == Role::valid && r.det[idx] == Role::valid) {
         ++c.tp;
+        similarity += (1.0 + std::cos(v.gt_yaw[i] - v.det_yaw[idx])) / 2.0;
       }
     }
   }
@@ -268,24 +273,32 @@ Curve make_curve(const std::vector<FrameView>& views, const std::vector<Roles>& 
   }
   curve.thresholds = recall_thresholds(std::move(scores), curve.num_gt);
   curve.counts.resize(curve.thresholds.size());
+  std::vector<double> similarity(curve.thresholds.size(), 0.0);
   for (std::size_t f = 0; f < views.size(); ++f) {
     for (std::size_t t = 0; t < curve.thresholds.size(); ++t) {
-      const Counts c =
-          count_at(views[f], roles[f], views[f].matches[m], min_iou, curve.thresholds[t]);
+      const Counts c = count_at(views[f], roles[f], views[f].matches[m], min_iou,
+                                curve.thresholds[t], similarity[t]);
       curve.counts[t].tp += c.tp;
       curve.counts[t].fp += c.fp;
       curve.counts[t].fn += c.fn;
     }
   }
   std::vector<double> raw;
-  for (const Counts& c : curve.counts) {
+  std::vector<double> raw_aos;
+  for (std::size_t t = 0; t < curve.counts.size(); ++t) {
+    const Counts& c = curve.counts[t];
     const auto tp = static_cast<double>(c.tp);
+    const auto detected = static_cast<double>(c.tp + c.fp);
     curve.recall.push_back(c.tp + c.fn > 0 ? tp / static_cast<double>(c.tp + c.fn) : 0.0);
-    raw.push_back(c.tp + c.fp > 0 ? tp / static_cast<double>(c.tp + c.fp) : 0.0);
+    raw.push_back(detected > 0 ? tp / detected : 0.0);
+    raw_aos.push_back(detected > 0 ? similarity[t] / detected : 0.0);
   }
   curve.precision = interpolate_precision(raw);
   curve.ap_r40 = average_precision(curve.precision, Interpolation::r40);
   curve.ap_r11 = average_precision(curve.precision, Interpolation::r11);
+  curve.aos = interpolate_precision(raw_aos);
+  curve.aos_r40 = average_precision(curve.aos, Interpolation::r40);
+  curve.aos_r11 = average_precision(curve.aos, Interpolation::r11);
   return curve;
 }
 

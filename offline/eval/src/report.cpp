@@ -62,6 +62,9 @@ nlohmann::json curve_json(const Curve& c) {
   j["fn"] = fn;
   j["recall"] = c.recall;
   j["precision"] = c.precision;
+  j["aos_r40"] = c.defined() ? nlohmann::json(c.aos_r40) : nlohmann::json(nullptr);
+  j["aos_r11"] = c.defined() ? nlohmann::json(c.aos_r11) : nlohmann::json(nullptr);
+  j["aos"] = c.aos;
   return j;
 }
 
@@ -95,6 +98,19 @@ std::string format_table(const EvalResult& r) {
       }
       out += " " + gt + " |\n";
     }
+    // AOS on the BEV matches: the heading's sign counts here, not in AP.
+    out += "| " + std::string(io::name(c.cls)) + " | AOS BEV |";
+    for (const Interpolation i : {Interpolation::r40, Interpolation::r11}) {
+      for (const io::Difficulty level : kLevels) {
+        const Curve& curve = c.curve(Metric::bev, level);
+        out += " " +
+               ap_cell(curve.defined()
+                           ? std::optional(i == Interpolation::r40 ? curve.aos_r40 : curve.aos_r11)
+                           : std::nullopt) +
+               " |";
+      }
+    }
+    out += " |\n";
   }
   for (int m = 0; m < kNumMetrics; ++m) {
     const auto metric = static_cast<Metric>(m);

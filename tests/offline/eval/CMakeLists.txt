@@ -3,6 +3,7 @@ mixsup_test(eval_test
     average_precision_test.cpp
     devkit_test.cpp
     evaluate_test.cpp
+    heading_test.cpp
     report_test.cpp
     result_files_test.cpp
   DEPS mixsup::eval mixsup::kitti mixsup::geometry

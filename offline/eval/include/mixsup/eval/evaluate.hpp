@@ -50,6 +50,11 @@ struct Curve {
   PrecisionSamples precision{};    // interpolated; 0 past the last threshold
   double ap_r40 = 0.0;             // percent
   double ap_r11 = 0.0;
+  // Average orientation similarity, the devkit's AOS on this metric's matches: each true
+  // positive adds (1 + cos(yaw error)) / 2, false positives 0; the same envelope and averages.
+  PrecisionSamples aos{};
+  double aos_r40 = 0.0;
+  double aos_r11 = 0.0;
 
   // An AP needs ground truth: without any, the class is left out of the mean.
   [[nodiscard]] bool defined() const noexcept { return num_gt > 0; }
