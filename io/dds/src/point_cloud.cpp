@@ -37,10 +37,10 @@ std::uint32_t datatype_size(std::uint8_t datatype) noexcept {
 }
 
 const sensor_msgs_msg_dds__PointField_* find_field(const sensor_msgs_msg_dds__PointCloud2_& msg,
-                                                   const char* name) noexcept {
+                                                   std::string_view name) noexcept {
   for (std::uint32_t i = 0; i < msg.fields._length; ++i) {
     const sensor_msgs_msg_dds__PointField_& field = msg.fields._buffer[i];
-    if (field.name != nullptr && std::strcmp(field.name, name) == 0) {
+    if (field.name != nullptr && std::string_view(field.name) == name) {
       return &field;
     }
   }
@@ -89,7 +89,7 @@ T load(const std::uint8_t* p, bool swap) noexcept {
   return value;
 }
 
-float load_intensity(const std::uint8_t* p, std::uint8_t datatype, bool swap) noexcept {
+float load_raw_intensity(const std::uint8_t* p, std::uint8_t datatype, bool swap) noexcept {
   float value = 0.0F;
   switch (datatype) {
     case point_field::kInt8:
@@ -119,10 +119,58 @@ float load_intensity(const std::uint8_t* p, std::uint8_t datatype, bool swap) no
     default:
       return 0.0F;
   }
-  return std::isfinite(value) ? value : 0.0F;
+  return value;
+}
+
+// The raw value times the layout's scale, clamped to [0, 1] (non-finite: 0); `clamped` is
+// bumped when the value had to change.
+float load_intensity(const std::uint8_t* p, const CloudLayout& layout,
+                     std::size_t& clamped) noexcept {
+  const float value =
+      load_raw_intensity(p, layout.intensity_type, layout.swap) * layout.intensity_scale;
+  if (value >= 0.0F && value <= 1.0F) {
+    return value;
+  }
+  ++clamped;
+  if (value > 1.0F) {
+    return 1.0F;
+  }
+  return 0.0F;  // negative or NaN (NaN fails every comparison)
 }
 
 }  // namespace
+
+float default_intensity_scale(std::uint8_t datatype) noexcept {
+  switch (datatype) {
+    case point_field::kInt8:
+      return 1.0F / 127.0F;
+    case point_field::kUint8:
+      return 1.0F / 255.0F;
+    case point_field::kInt16:
+      return 1.0F / 32767.0F;
+    case point_field::kUint16:
+      return 1.0F / 65535.0F;
+    case point_field::kInt32:
+      return static_cast<float>(1.0 / 2147483647.0);
+    case point_field::kUint32:
+      return static_cast<float>(1.0 / 4294967295.0);
+    case point_field::kFloat32:
+    case point_field::kFloat64:
+      return 1.0F;
+    default:
+      return 0.0F;
+  }
+}
+
+const char* check(const IntensityOptions& options) noexcept {
+  if (!std::isfinite(options.scale) || options.scale < 0.0F) {
+    return "intensity scale must be a finite number >= 0 (0: the datatype's default)";
+  }
+  if (!(options.fill >= 0.0F && options.fill <= 1.0F)) {
+    return "intensity fill must lie in [0, 1]";
+  }
+  return nullptr;
+}
 
 const char* to_string(CloudFault fault) noexcept {
   switch (fault) {
@@ -150,12 +198,14 @@ const char* to_string(CloudFault fault) noexcept {
       return "too_many_points";
     case CloudFault::size_overflow:
       return "size_overflow";
+    case CloudFault::missing_intensity:
+      return "missing_intensity";
   }
   return "unknown";
 }
 
 CloudFault parse_layout(const sensor_msgs_msg_dds__PointCloud2_& msg, std::uint64_t max_points,
-                        CloudLayout& out) noexcept {
+                        CloudLayout& out, const IntensityOptions& options) noexcept {
   out = CloudLayout{};
   if (msg.fields._length == 0 || msg.fields._buffer == nullptr) {
     return CloudFault::empty_fields;
@@ -172,15 +222,22 @@ CloudFault parse_layout(const sensor_msgs_msg_dds__PointCloud2_& msg, std::uint6
       return CloudFault::bad_xyz_type;
     }
   }
-  const sensor_msgs_msg_dds__PointField_* intensity = find_field(msg, "intensity");
-  if (intensity == nullptr) {
-    intensity = find_field(msg, "i");
-  }
-  if (intensity == nullptr) {
-    intensity = find_field(msg, "reflectivity");
+  const sensor_msgs_msg_dds__PointField_* intensity = nullptr;
+  if (!options.field.empty()) {
+    intensity = find_field(msg, options.field);
+  } else {
+    for (const char* name : {"intensity", "i", "reflectivity"}) {
+      intensity = find_field(msg, name);
+      if (intensity != nullptr) {
+        break;
+      }
+    }
   }
   if (intensity != nullptr && (datatype_size(intensity->datatype) == 0 || intensity->count == 0)) {
     return CloudFault::bad_intensity_type;
+  }
+  if (intensity == nullptr && options.missing == MissingIntensity::refuse) {
+    return CloudFault::missing_intensity;
   }
   if (msg.point_step == 0) {
     return CloudFault::zero_point_step;
@@ -231,7 +288,10 @@ CloudFault parse_layout(const sensor_msgs_msg_dds__PointCloud2_& msg, std::uint6
   if (intensity != nullptr) {
     out.intensity_offset = intensity->offset;
     out.intensity_type = intensity->datatype;
+    out.intensity_scale =
+        options.scale > 0.0F ? options.scale : default_intensity_scale(intensity->datatype);
   }
+  out.intensity_fill = options.fill;
   out.point_step = msg.point_step;
   out.row_step = msg.row_step;
   out.width = msg.width;
@@ -242,12 +302,13 @@ CloudFault parse_layout(const sensor_msgs_msg_dds__PointCloud2_& msg, std::uint6
 }
 
 std::size_t read_points(const sensor_msgs_msg_dds__PointCloud2_& msg, const CloudLayout& layout,
-                        std::span<geometry::Point> out, std::size_t& non_finite) noexcept {
-  non_finite = 0;
+                        std::span<geometry::Point> out, ReadStats& stats) noexcept {
+  stats = ReadStats{};
   // parse_layout proved height * row_step <= data._length (< 2^32), so every offset below
   // fits size_t and stays inside the data.
   const std::uint8_t* data = msg.data._buffer;
-  std::size_t finite = 0;
+  const std::size_t room = out.size();
+  std::size_t written = 0;
   for (std::uint32_t row = 0; row < layout.height; ++row) {
     const std::uint8_t* row_start = data + std::size_t{row} * layout.row_step;
     for (std::uint32_t col = 0; col < layout.width; ++col) {
@@ -256,20 +317,31 @@ std::size_t read_points(const sensor_msgs_msg_dds__PointCloud2_& msg, const Clou
       const float y = load<float>(p + layout.y_offset, layout.swap);
       const float z = load<float>(p + layout.z_offset, layout.swap);
       if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) {
-        ++non_finite;
+        ++stats.non_finite;
         continue;
       }
-      if (finite < out.size()) {
-        const float intensity =
-            layout.intensity_type == 0
-                ? 0.0F
-                : load_intensity(p + layout.intensity_offset, layout.intensity_type, layout.swap);
-        out[finite] = geometry::Point{x, y, z, intensity};
+      ++stats.finite;
+      if (written == room) {
+        ++stats.over_capacity;
+        continue;
       }
-      ++finite;
+      const float intensity =
+          layout.intensity_type == 0
+              ? layout.intensity_fill
+              : load_intensity(p + layout.intensity_offset, layout, stats.intensity_clamped);
+      out[written++] = geometry::Point{x, y, z, intensity};
     }
   }
-  return finite;
+  stats.written = written;
+  return written;
+}
+
+std::size_t read_points(const sensor_msgs_msg_dds__PointCloud2_& msg, const CloudLayout& layout,
+                        std::span<geometry::Point> out, std::size_t& non_finite) noexcept {
+  ReadStats stats;
+  (void)read_points(msg, layout, out, stats);
+  non_finite = stats.non_finite;
+  return stats.finite;
 }
 
 bool reserve_point_cloud(sensor_msgs_msg_dds__PointCloud2_& msg, std::uint32_t max_points) {

@@ -58,6 +58,24 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--deadline-ms", o.deadline_ms,
                  "Frames older than this when the worker takes them are dropped (0: none)");
+  app.add_option("--intensity-scale", o.intensity_scale,
+                 "Raw intensity x this = the model's reflectance in [0, 1], then clamped (0: the "
+                 "datatype's default: UINT8 1/255, UINT16 1/65535, float 1; Velodyne: 1/255)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--intensity-field", o.intensity_field,
+                 "Intensity field name (empty: intensity, else i, else reflectivity; Ouster: "
+                 "reflectivity)");
+  std::string missing = "fill";
+  app.add_option("--intensity-missing", missing,
+                 "A cloud without the intensity field: fill (served, every intensity = "
+                 "--intensity-fill) or refuse (counted as missing_intensity)")
+      ->check(CLI::IsMember({"fill", "refuse"}))
+      ->capture_default_str();
+  app.add_option("--intensity-fill", o.intensity_fill,
+                 "Intensity of every point of a cloud without the field, in [0, 1]")
+      ->check(CLI::Range(0.0F, 1.0F))
+      ->capture_default_str();
   app.add_option("--worker-cpu", o.worker_cpu, "Pin the worker thread to this core (-1: no)");
   app.add_option("--reader-cpu", o.reader_cpu, "Pin the DDS reader thread to this core");
   app.add_option("--writer-cpu", o.writer_cpu, "Pin the DDS writer thread to this core");
@@ -75,6 +93,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  o.refuse_missing_intensity = missing == "refuse";
   install_signal_handlers();
   try {
     std::unique_ptr<mixsup::node::Node> node;

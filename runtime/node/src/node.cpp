@@ -28,7 +28,7 @@ constexpr auto kWriterIdle = std::chrono::microseconds(100);
 constexpr std::int64_t kLogEveryNs = 1'000'000'000;  // rate limit of the bad-cloud log line
 constexpr std::size_t kStatusTextBytes = 512;
 
-static_assert(static_cast<std::size_t>(dds::CloudFault::size_overflow) < kCloudFaults);
+static_assert(static_cast<std::size_t>(dds::CloudFault::missing_intensity) < kCloudFaults);
 
 class PinnedWorker : public runtime::WorkerObserver {
  public:
@@ -92,6 +92,14 @@ std::string Node::create(const NodeOptions& o, std::unique_ptr<Node>& out) {
   out.reset();
   std::unique_ptr<Node> n(new Node());
   n->options_ = o;
+  n->intensity_ = {.scale = o.intensity_scale,
+                   .field = n->options_.intensity_field,
+                   .missing = o.refuse_missing_intensity ? dds::MissingIntensity::refuse
+                                                         : dds::MissingIntensity::fill,
+                   .fill = o.intensity_fill};
+  if (const char* e = dds::check(n->intensity_); e != nullptr) {
+    return e;
+  }
   n->dds_ = std::make_unique<Dds>();
   Dds& d = *n->dds_;
 
@@ -169,7 +177,8 @@ std::string Node::create(const NodeOptions& o, std::unique_ptr<Node>& out) {
 void Node::ingest(std::int64_t taken_ns) noexcept {
   const dds::PointCloud2Msg& msg = dds_->cloud.get();
   dds::CloudLayout layout;
-  const dds::CloudFault fault = dds::parse_layout(msg, options_.max_cloud_points, layout);
+  const dds::CloudFault fault =
+      dds::parse_layout(msg, options_.max_cloud_points, layout, intensity_);
   if (fault != dds::CloudFault::none) {
     counters_->rejected_by[static_cast<std::size_t>(fault)].add();
     if (taken_ns - last_log_ns_ >= kLogEveryNs) {
@@ -185,10 +194,14 @@ void Node::ingest(std::int64_t taken_ns) noexcept {
     counters_->clouds_no_slot.add();
     return;
   }
-  std::size_t non_finite = 0;
-  const std::size_t offered = dds::read_points(msg, layout, slot.storage(), non_finite);
-  slot.set_count(offered);
-  counters_->points_non_finite.add(non_finite);
+  dds::ReadStats read;
+  (void)dds::read_points(msg, layout, slot.storage(), read);
+  slot.set_count(read.finite);
+  counters_->points_non_finite.add(read.non_finite);
+  counters_->points_intensity_clamped.add(read.intensity_clamped);
+  if (layout.intensity_type == 0) {
+    counters_->clouds_intensity_filled.add();
+  }
   const std::uint64_t id = ++next_id_;
   (*stamps_)[id % stamps_->size()].store(dds::to_ns(msg.header.stamp), std::memory_order_relaxed);
   slot.header().id = id;
@@ -254,6 +267,8 @@ NodeCounts Node::counts() const noexcept {
   }
   c.clouds_no_slot = counters_->clouds_no_slot.value();
   c.points_non_finite = counters_->points_non_finite.value();
+  c.points_intensity_clamped = counters_->points_intensity_clamped.value();
+  c.clouds_intensity_filled = counters_->clouds_intensity_filled.value();
   c.published = counters_->published.value();
   c.publish_failed = counters_->publish_failed.value();
   c.objects_published = counters_->objects_published.value();

@@ -20,7 +20,7 @@ std::vector<geometry::Point> cloud_points(std::size_t n, float shift) {
   std::vector<geometry::Point> points(n);
   for (std::size_t i = 0; i < n; ++i) {
     const auto f = static_cast<float>(i);
-    points[i] = {0.001F * f + shift, -0.002F * f, 0.5F, static_cast<float>(i % 256)};
+    points[i] = {0.001F * f + shift, -0.002F * f, 0.5F, static_cast<float>(i % 256) / 256.0F};
   }
   return points;
 }

@@ -27,7 +27,9 @@ std::vector<geometry::Point> some_points(std::size_t n) {
   std::vector<geometry::Point> points(n);
   for (std::size_t i = 0; i < n; ++i) {
     const auto f = static_cast<float>(i);
-    points[i] = {0.5F * f - 3.0F, -0.25F * f, 0.125F * f + 1.0F, static_cast<float>(i % 200)};
+    // Intensity in [0, 1], the model's convention: float intensity passes through unchanged.
+    points[i] = {0.5F * f - 3.0F, -0.25F * f, 0.125F * f + 1.0F,
+                 static_cast<float>(i % 200) / 200.0F};
   }
   return points;
 }
@@ -92,7 +94,7 @@ const FaultCase kFaultCases[] = {
 };
 
 TEST(DdsCloudLayout, ReportsEveryFault) {
-  std::vector<bool> seen(static_cast<std::size_t>(CloudFault::size_overflow) + 1, false);
+  std::vector<bool> seen(static_cast<std::size_t>(CloudFault::missing_intensity) + 1, false);
   seen[0] = true;
   for (const FaultCase& c : kFaultCases) {
     Sample<PointCloud2Msg> msg;
@@ -104,13 +106,22 @@ TEST(DdsCloudLayout, ReportsEveryFault) {
     EXPECT_EQ(parse_layout(msg.get(), cap, layout), c.expected) << c.what;
     seen[static_cast<std::size_t>(c.expected)] = true;
   }
+  {  // the one fault that depends on the options: no intensity field while refusing
+    Sample<PointCloud2Msg> msg;
+    make_standard_cloud(msg.get(), some_points(8));
+    msg->fields._length = 3;
+    CloudLayout layout;
+    EXPECT_EQ(parse_layout(msg.get(), kCap, layout, {.missing = MissingIntensity::refuse}),
+              CloudFault::missing_intensity);
+    seen[static_cast<std::size_t>(CloudFault::missing_intensity)] = true;
+  }
   for (std::size_t i = 0; i < seen.size(); ++i) {
     EXPECT_TRUE(seen[i]) << "no test case for " << to_string(static_cast<CloudFault>(i));
   }
 }
 
 TEST(DdsCloudLayout, NamesEveryFault) {
-  for (int i = 0; i <= static_cast<int>(CloudFault::size_overflow); ++i) {
+  for (int i = 0; i <= static_cast<int>(CloudFault::missing_intensity); ++i) {
     EXPECT_STRNE(to_string(static_cast<CloudFault>(i)), "unknown");
   }
 }
@@ -172,43 +183,183 @@ TEST(DdsReadPoints, BigEndianPaddedCloudGivesTheSamePoints) {
   }
 }
 
+// One point with the given intensity field (unaligned on purpose), read with `options`.
 template <class T>
-void check_intensity_type(std::uint8_t datatype, T value, float expected) {
+geometry::Point read_one(std::uint8_t datatype, T value, const IntensityOptions& options,
+                         ReadStats& stats, bool big_endian = testing::host_big_endian()) {
   Sample<PointCloud2Msg> msg;
   set_fields(msg.get(), {{"x", 0, point_field::kFloat32},
                          {"y", 4, point_field::kFloat32},
                          {"z", 8, point_field::kFloat32},
-                         {"intensity", 13, datatype}});  // unaligned on purpose
+                         {"intensity", 13, datatype}});
   msg->point_step = 24;
   msg->width = 1;
   msg->height = 1;
   msg->row_step = 24;
-  msg->is_bigendian = testing::host_big_endian();
+  msg->is_bigendian = big_endian;
   set_data_size(msg.get(), 24);
   store_value(msg->data._buffer + 0, 1.0F, msg->is_bigendian);
   store_value(msg->data._buffer + 4, 2.0F, msg->is_bigendian);
   store_value(msg->data._buffer + 8, 3.0F, msg->is_bigendian);
   store_value(msg->data._buffer + 13, value, msg->is_bigendian);
   CloudLayout layout;
-  ASSERT_EQ(parse_layout(msg.get(), kCap, layout), CloudFault::none);
-  geometry::Point p{};
-  std::size_t non_finite = 0;
-  ASSERT_EQ(read_points(msg.get(), layout, std::span(&p, 1), non_finite), 1U);
+  geometry::Point p{-1, -1, -1, -1};
+  EXPECT_EQ(parse_layout(msg.get(), kCap, layout, options), CloudFault::none);
+  EXPECT_EQ(read_points(msg.get(), layout, std::span(&p, 1), stats), 1U);
   EXPECT_EQ(p.x, 1.0F);
   EXPECT_EQ(p.z, 3.0F);
-  EXPECT_EQ(p.intensity, expected) << int{datatype};
+  return p;
 }
 
-TEST(DdsReadPoints, IntensityOfEveryNumericType) {
-  check_intensity_type(point_field::kInt8, std::int8_t{-7}, -7.0F);
-  check_intensity_type(point_field::kUint8, std::uint8_t{200}, 200.0F);
-  check_intensity_type(point_field::kInt16, std::int16_t{-30000}, -30000.0F);
-  check_intensity_type(point_field::kUint16, std::uint16_t{65000}, 65000.0F);
-  check_intensity_type(point_field::kInt32, std::int32_t{-123456}, -123456.0F);
-  check_intensity_type(point_field::kUint32, std::uint32_t{4000000}, 4000000.0F);
+template <class T>
+void check_intensity_type(std::uint8_t datatype, T value, float expected,
+                          const IntensityOptions& options = {}) {
+  for (const bool big_endian : {false, true}) {
+    ReadStats stats;
+    const geometry::Point p = read_one(datatype, value, options, stats, big_endian);
+    EXPECT_EQ(p.intensity, expected) << int{datatype} << (big_endian ? " big" : " little");
+    EXPECT_EQ(stats.intensity_clamped, 0U) << int{datatype};
+  }
+}
+
+TEST(DdsReadPoints, IntensityOfEveryNumericTypeScaledToReflectance) {
+  // The default scale per datatype: the full range of an integer type maps to [0, 1].
+  check_intensity_type(point_field::kInt8, std::int8_t{127}, 1.0F);
+  check_intensity_type(point_field::kUint8, std::uint8_t{255}, 1.0F);
+  check_intensity_type(point_field::kUint8, std::uint8_t{51}, 51.0F * (1.0F / 255.0F));
+  check_intensity_type(point_field::kInt16, std::int16_t{32767}, 1.0F);
+  check_intensity_type(point_field::kUint16, std::uint16_t{65535}, 1.0F);
+  check_intensity_type(point_field::kUint16, std::uint16_t{13107}, 13107.0F * (1.0F / 65535.0F));
+  check_intensity_type(point_field::kInt32, std::int32_t{2147483647}, 1.0F);
+  check_intensity_type(point_field::kUint32, std::uint32_t{4294967295U}, 1.0F);
+  check_intensity_type(point_field::kUint32, std::uint32_t{0}, 0.0F);
   check_intensity_type(point_field::kFloat32, 0.375F, 0.375F);
-  check_intensity_type(point_field::kFloat64, 1234.5, 1234.5F);
-  check_intensity_type(point_field::kFloat32, std::numeric_limits<float>::quiet_NaN(), 0.0F);
+  check_intensity_type(point_field::kFloat64, 0.625, 0.625F);
+}
+
+TEST(DdsReadPoints, DefaultScalesAreThoseOfTheTable) {
+  EXPECT_EQ(default_intensity_scale(point_field::kUint8), 1.0F / 255.0F);
+  EXPECT_EQ(default_intensity_scale(point_field::kUint16), 1.0F / 65535.0F);
+  EXPECT_EQ(default_intensity_scale(point_field::kInt8), 1.0F / 127.0F);
+  EXPECT_EQ(default_intensity_scale(point_field::kInt16), 1.0F / 32767.0F);
+  EXPECT_EQ(default_intensity_scale(point_field::kFloat32), 1.0F);
+  EXPECT_EQ(default_intensity_scale(point_field::kFloat64), 1.0F);
+  EXPECT_EQ(default_intensity_scale(0), 0.0F);
+  EXPECT_EQ(default_intensity_scale(9), 0.0F);
+}
+
+TEST(DdsReadPoints, ExplicitScaleReplacesTheDefault) {
+  // Velodyne's driver sends a FLOAT32 intensity 0..255: scale 1 / 255.
+  check_intensity_type(point_field::kFloat32, 51.0F, 51.0F * (1.0F / 255.0F),
+                       {.scale = 1.0F / 255.0F});
+  // A UINT16 field that only uses 0..255 (8-bit calibrated reflectivity).
+  check_intensity_type(point_field::kUint16, std::uint16_t{102}, 102.0F * (1.0F / 255.0F),
+                       {.scale = 1.0F / 255.0F});
+  check_intensity_type(point_field::kUint8, std::uint8_t{200}, 200.0F * 0.004F, {.scale = 0.004F});
+}
+
+TEST(DdsReadPoints, IntensityOutsideTheUnitRangeIsClampedAndCounted) {
+  struct Case {
+    float raw;
+    float expected;
+  };
+  for (const Case c : {Case{200.0F, 1.0F}, Case{-3.0F, 0.0F}, Case{1.5F, 1.0F},
+                       Case{std::numeric_limits<float>::quiet_NaN(), 0.0F},
+                       Case{std::numeric_limits<float>::infinity(), 1.0F},
+                       Case{-std::numeric_limits<float>::infinity(), 0.0F}}) {
+    ReadStats stats;
+    const geometry::Point p = read_one(point_field::kFloat32, c.raw, {}, stats);
+    EXPECT_EQ(p.intensity, c.expected) << c.raw;
+    EXPECT_EQ(stats.intensity_clamped, 1U) << c.raw;
+  }
+  ReadStats stats;
+  EXPECT_EQ(read_one(point_field::kInt8, std::int8_t{-7}, {}, stats).intensity, 0.0F);
+  EXPECT_EQ(stats.intensity_clamped, 1U);
+  // Exactly 0 and 1 are inside.
+  EXPECT_EQ(read_one(point_field::kFloat32, 1.0F, {}, stats).intensity, 1.0F);
+  EXPECT_EQ(stats.intensity_clamped, 0U);
+}
+
+TEST(DdsReadPoints, NamedIntensityFieldIsTheOneRead) {
+  // Ouster: intensity FLOAT32 (signal photons) and reflectivity UINT16 in one point.
+  Sample<PointCloud2Msg> msg;
+  set_fields(msg.get(), {{"x", 0, point_field::kFloat32},
+                         {"y", 4, point_field::kFloat32},
+                         {"z", 8, point_field::kFloat32},
+                         {"intensity", 16, point_field::kFloat32},
+                         {"reflectivity", 24, point_field::kUint16}});
+  msg->point_step = 48;
+  msg->width = 1;
+  msg->height = 1;
+  msg->row_step = 48;
+  msg->is_bigendian = testing::host_big_endian();
+  set_data_size(msg.get(), 48);
+  store_value(msg->data._buffer + 16, 900.0F, msg->is_bigendian);
+  store_value(msg->data._buffer + 24, std::uint16_t{6553}, msg->is_bigendian);
+  CloudLayout layout;
+  geometry::Point p{};
+  ReadStats stats;
+  ASSERT_EQ(parse_layout(msg.get(), kCap, layout), CloudFault::none);
+  EXPECT_EQ(layout.intensity_offset, 16U);
+  ASSERT_EQ(read_points(msg.get(), layout, std::span(&p, 1), stats), 1U);
+  EXPECT_EQ(p.intensity, 1.0F);  // 900 photons clamp to 1: the wrong field for the model
+  EXPECT_EQ(stats.intensity_clamped, 1U);
+  ASSERT_EQ(parse_layout(msg.get(), kCap, layout, {.field = "reflectivity"}), CloudFault::none);
+  EXPECT_EQ(layout.intensity_offset, 24U);
+  EXPECT_EQ(layout.intensity_type, point_field::kUint16);
+  ASSERT_EQ(read_points(msg.get(), layout, std::span(&p, 1), stats), 1U);
+  EXPECT_EQ(p.intensity, 6553.0F * (1.0F / 65535.0F));
+  EXPECT_EQ(stats.intensity_clamped, 0U);
+  // A named field that the cloud lacks is a missing intensity.
+  ASSERT_EQ(parse_layout(msg.get(), kCap, layout, {.field = "signal"}), CloudFault::none);
+  EXPECT_EQ(layout.intensity_type, 0);
+  EXPECT_EQ(parse_layout(msg.get(), kCap, layout,
+                         {.field = "signal", .missing = MissingIntensity::refuse}),
+            CloudFault::missing_intensity);
+}
+
+TEST(DdsReadPoints, MissingIntensityIsTheFillValue) {
+  auto points = some_points(4);
+  Sample<PointCloud2Msg> msg;
+  make_standard_cloud(msg.get(), points);
+  msg->fields._length = 3;
+  CloudLayout layout;
+  ASSERT_EQ(parse_layout(msg.get(), kCap, layout, {.fill = 0.25F}), CloudFault::none);
+  EXPECT_EQ(layout.intensity_type, 0);
+  std::vector<geometry::Point> out(4);
+  ReadStats stats;
+  ASSERT_EQ(read_points(msg.get(), layout, out, stats), 4U);
+  for (const geometry::Point& p : out) {
+    EXPECT_EQ(p.intensity, 0.25F);
+  }
+  EXPECT_EQ(stats.intensity_clamped, 0U);
+}
+
+TEST(DdsReadPoints, CheckRefusesUnusableIntensityOptions) {
+  EXPECT_EQ(check(IntensityOptions{}), nullptr);
+  EXPECT_EQ(check({.scale = 1.0F / 255.0F, .fill = 1.0F}), nullptr);
+  EXPECT_NE(check({.scale = -1.0F}), nullptr);
+  EXPECT_NE(check({.scale = std::numeric_limits<float>::quiet_NaN()}), nullptr);
+  EXPECT_NE(check({.scale = std::numeric_limits<float>::infinity()}), nullptr);
+  EXPECT_NE(check({.fill = 1.5F}), nullptr);
+  EXPECT_NE(check({.fill = -0.1F}), nullptr);
+  EXPECT_NE(check({.fill = std::numeric_limits<float>::quiet_NaN()}), nullptr);
+}
+
+TEST(DdsReadPoints, StatsCountWhatDidNotFit) {
+  auto points = some_points(10);
+  points[2].x = std::numeric_limits<float>::quiet_NaN();
+  Sample<PointCloud2Msg> msg;
+  make_standard_cloud(msg.get(), points);
+  CloudLayout layout;
+  ASSERT_EQ(parse_layout(msg.get(), kCap, layout), CloudFault::none);
+  std::vector<geometry::Point> out(4);
+  ReadStats stats;
+  ASSERT_EQ(read_points(msg.get(), layout, out, stats), 4U);
+  EXPECT_EQ(stats.finite, 9U);
+  EXPECT_EQ(stats.non_finite, 1U);
+  EXPECT_EQ(stats.written, 4U);
+  EXPECT_EQ(stats.over_capacity, 5U);
 }
 
 TEST(DdsReadPoints, FallbackIntensityNames) {

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string_view>
 
 #include "mixsup/dds/types.hpp"
 #include "mixsup/geometry/point.hpp"
@@ -25,15 +26,50 @@ enum class CloudFault : std::uint8_t {
   data_short,             // data is shorter than row_step * height
   too_many_points,        // width * height above the caller's cap
   size_overflow,          // row_step * height beyond what a DDS sequence can carry (2^32 - 1)
+  missing_intensity,      // no intensity field while IntensityOptions::missing is refuse
 };
 [[nodiscard]] const char* to_string(CloudFault fault) noexcept;
+
+// The model's intensity convention is reflectance in [0, 1] (KITTI's, what the shipped weights
+// were trained on). A cloud's intensity of any numeric datatype is converted to it: the raw
+// value times a scale (IntensityOptions::scale, else the datatype's default below), clamped to
+// [0, 1]; a non-finite value reads as 0.
+//
+//   datatype  default scale    so that
+//   INT8      1 / 127          127 -> 1 (negative values clamp to 0)
+//   UINT8     1 / 255          255 -> 1 (Autoware PointXYZIRC, Livox)
+//   INT16     1 / 32767
+//   UINT16    1 / 65535        65535 -> 1 (Ouster reflectivity)
+//   INT32     1 / 2147483647
+//   UINT32    1 / 4294967295
+//   FLOAT32   1                passed through (KITTI, mixsup replay); Velodyne's 0..255 float
+//   FLOAT64   1                needs scale = 1 / 255
+enum class MissingIntensity : std::uint8_t {
+  fill,    // a cloud without an intensity field is served, every point's intensity = fill
+  refuse,  // it is refused with CloudFault::missing_intensity
+};
+
+struct IntensityOptions {
+  float scale = 0.0F;        // > 0: multiplies the raw value of any datatype; 0: the default above
+  std::string_view field{};  // the field to read; empty: "intensity", else "i", else "reflectivity"
+  MissingIntensity missing = MissingIntensity::fill;
+  float fill = 0.0F;  // in [0, 1]
+};
+
+// The default scale of a PointField datatype (table above); 0 for an unknown datatype.
+[[nodiscard]] float default_intensity_scale(std::uint8_t datatype) noexcept;
+// Null when the options are usable, else what is wrong (scale negative or not finite, fill
+// outside [0, 1]). Start-up code checks it once.
+[[nodiscard]] const char* check(const IntensityOptions& options) noexcept;
 
 struct CloudLayout {
   std::uint32_t x_offset = 0;
   std::uint32_t y_offset = 0;
   std::uint32_t z_offset = 0;
   std::uint32_t intensity_offset = 0;
-  std::uint8_t intensity_type = 0;  // a point_field datatype; 0: no intensity (reads as 0)
+  std::uint8_t intensity_type = 0;  // a point_field datatype; 0: no intensity (reads as fill)
+  float intensity_scale = 1.0F;     // raw value -> [0, 1] before the clamp
+  float intensity_fill = 0.0F;      // every point's intensity when intensity_type is 0
   std::uint32_t point_step = 0;
   std::uint32_t row_step = 0;
   std::uint32_t width = 0;
@@ -45,16 +81,34 @@ struct CloudLayout {
   }
 };
 
-// Fields are found by name: "x", "y", "z", and "intensity" (else "i", else "reflectivity").
-// Extra fields are allowed and ignored; so is padding inside a point and after each row.
+// Fields are found by name: "x", "y", "z", and the intensity field (IntensityOptions::field,
+// else "intensity", else "i", else "reflectivity"). Extra fields are allowed and ignored; so is
+// padding inside a point and after each row. `intensity` must pass check().
 [[nodiscard]] CloudFault parse_layout(const sensor_msgs_msg_dds__PointCloud2_& msg,
-                                      std::uint64_t max_points, CloudLayout& out) noexcept;
+                                      std::uint64_t max_points, CloudLayout& out,
+                                      const IntensityOptions& intensity = {}) noexcept;
+
+// What one read_points call saw.
+struct ReadStats {
+  std::size_t finite = 0;             // points with finite x, y and z
+  std::size_t non_finite = 0;         // skipped: x, y or z not finite
+  std::size_t written = 0;            // points written to out
+  std::size_t over_capacity = 0;      // finite points beyond out.size()
+  std::size_t intensity_clamped = 0;  // written points whose converted intensity lay outside
+                                      // [0, 1] or was not finite (then clamped, or 0)
+};
+
+// Writes the cloud's points with finite x, y and z into out (up to out.size()), in row-major
+// order, intensity converted as the layout says; returns how many were written. `layout` must
+// come from parse_layout of this very message.
+std::size_t read_points(const sensor_msgs_msg_dds__PointCloud2_& msg, const CloudLayout& layout,
+                        std::span<geometry::Point> out, ReadStats& stats) noexcept;
 
 // Writes the cloud's points with finite x, y and z into out (up to out.size()), in row-major
 // order; counts the others in non_finite. Returns how many finite points the cloud holds,
 // which exceeds out.size() when the cloud was truncated. A non-finite intensity reads as 0
 // (the pillar features would carry a NaN into every layer). `layout` must come from
-// parse_layout of this very message.
+// parse_layout of this very message. (The ReadStats overload above, without its counts.)
 [[nodiscard]] std::size_t read_points(const sensor_msgs_msg_dds__PointCloud2_& msg,
                                       const CloudLayout& layout, std::span<geometry::Point> out,
                                       std::size_t& non_finite) noexcept;

@@ -17,6 +17,7 @@
 #include <memory>
 #include <string>
 
+#include "mixsup/dds/point_cloud.hpp"
 #include "mixsup/model/detector_file.hpp"
 #include "mixsup/runtime/counter.hpp"
 #include "mixsup/runtime/latency_histogram.hpp"
@@ -36,7 +37,15 @@ struct NodeOptions {
   std::uint64_t max_cloud_points = 1'000'000;  // clouds with more points are refused
   std::uint32_t max_cloud_bytes = 32u << 20;   // the reader's pre-sized sample
   std::int64_t deadline_ms = 0;                // > 0: frames older than this when taken are dropped
-  int worker_cpu = -1;                         // >= 0: pin the thread to that core
+  // Intensity -> the model's reflectance in [0, 1] (io/dds/README.md, "Intensity"): scale 0 is
+  // the datatype's default (UINT8 / 255, UINT16 / 65535, float as is); field empty: intensity,
+  // else i, else reflectivity; a cloud without it is refused (refuse_missing_intensity) or
+  // served with every intensity = intensity_fill.
+  float intensity_scale = 0.0F;
+  std::string intensity_field;
+  bool refuse_missing_intensity = false;
+  float intensity_fill = 0.0F;
+  int worker_cpu = -1;  // >= 0: pin the thread to that core
   int reader_cpu = -1;
   int writer_cpu = -1;
   bool realtime = false;  // SCHED_FIFO for reader, worker and writer (priority below)
@@ -54,10 +63,12 @@ struct NodeCounts {
   std::uint64_t clouds_taken = 0;     // valid samples taken from DDS
   std::uint64_t clouds_rejected = 0;  // refused by the layout check (sum of rejected_by)
   std::array<std::uint64_t, kCloudFaults> rejected_by{};
-  std::uint64_t clouds_no_slot = 0;     // no free frame slot (counted by the pool as well)
-  std::uint64_t points_non_finite = 0;  // skipped by the reader
-  std::uint64_t published = 0;          // DetectedObjects written
-  std::uint64_t publish_failed = 0;     // dds_write returned an error
+  std::uint64_t clouds_no_slot = 0;            // no free frame slot (counted by the pool as well)
+  std::uint64_t points_non_finite = 0;         // skipped by the reader
+  std::uint64_t points_intensity_clamped = 0;  // converted intensity outside [0, 1], clamped
+  std::uint64_t clouds_intensity_filled = 0;   // served without an intensity field (the fill)
+  std::uint64_t published = 0;                 // DetectedObjects written
+  std::uint64_t publish_failed = 0;            // dds_write returned an error
   std::uint64_t objects_published = 0;
   runtime::LatencySummary take_to_publish{};  // DDS take -> dds_write returned
 };
@@ -86,8 +97,8 @@ class Node {
  private:
   struct Dds;  // the participant, topics, reader and writers, and the pre-sized samples
   struct Counters {
-    runtime::Counter clouds_taken, clouds_no_slot, points_non_finite, published, publish_failed,
-        objects_published;
+    runtime::Counter clouds_taken, clouds_no_slot, points_non_finite, points_intensity_clamped,
+        clouds_intensity_filled, published, publish_failed, objects_published;
     std::array<runtime::Counter, kCloudFaults> rejected_by{};
     runtime::LatencyHistogram take_to_publish;
   };
@@ -102,6 +113,7 @@ class Node {
   std::unique_ptr<runtime::Pipeline> pipeline_;
   std::unique_ptr<Dds> dds_;
   std::unique_ptr<Counters> counters_;
+  dds::IntensityOptions intensity_;  // its field views options_.intensity_field
   // The sensor stamp of frame id k lives at stamps_[k % size]: the reader writes it before
   // submitting the frame, the writer reads it for the frame's detections.
   std::unique_ptr<std::array<std::atomic<std::int64_t>, 256>> stamps_;
