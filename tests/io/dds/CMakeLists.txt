@@ -5,6 +5,7 @@ mixsup_test(dds_test
     entities_test.cpp
     point_cloud_test.cpp
     point_cloud_fuzz_test.cpp
+    driver_layouts_test.cpp
     time_test.cpp
     type_names_test.cpp
   DEPS mixsup::dds

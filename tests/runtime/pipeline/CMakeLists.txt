@@ -48,3 +48,14 @@ if(NOT CMAKE_CROSSCOMPILING_EMULATOR)
     LABELS runtime FIXTURES_REQUIRED runtime_program
     PASS_REGULAR_EXPRESSION "20 frames \\(3 distinct.*processed +20 frames.*end_to_end +20 ")
 endif()
+
+# Every driver point layout (Autoware, Velodyne, Ouster, PCL) read by the node's reader code
+# gives the float layout's detections (needs the DDS layer, so only where Cyclone is found).
+if(TARGET mixsup::dds)
+  mixsup_test(runtime_driver_layouts_test
+    SOURCES driver_layouts_detect_test.cpp
+    DEPS mixsup::dds mixsup::detectors mixsup::train_graph mixsup::model
+    LABELS runtime)
+  target_include_directories(runtime_driver_layouts_test PRIVATE
+    ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/io/dds)
+endif()
