@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cerrno>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -246,6 +247,18 @@ Error validate(std::span<const std::byte> file, const std::string& source, Parse
                   "bad table: tensors '" + a.name + "' and '" + b.name + "' overlap");
     }
   }
+  // A NaN or infinity in a weight reaches every detection of every frame: refused here, with
+  // the tensor's name, rather than found as garbage boxes at run time.
+  for (const TensorInfo& t : ts) {
+    const std::size_t n = t.bytes / sizeof(float);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!std::isfinite(t.data[i])) {
+        return fail(ErrorCode::non_finite, "non-finite weights: tensor '" + t.name + "' holds " +
+                                               std::to_string(t.data[i]) + " at element " +
+                                               std::to_string(i) + " of " + std::to_string(n));
+      }
+    }
+  }
   out = std::move(parsed);
   return {};
 }
@@ -362,6 +375,8 @@ std::string_view describe(ErrorCode code) noexcept {
       return "wrong tensor shape";
     case ErrorCode::invalid_argument:
       return "invalid argument";
+    case ErrorCode::non_finite:
+      return "non-finite weights";
   }
   return "unknown error";
 }

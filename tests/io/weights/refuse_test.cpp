@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <set>
 #include <string>
 #include <vector>
@@ -262,6 +263,33 @@ TEST_F(WeightsRefuse, EachFaultHasItsOwnCode) {
   for (const ErrorCode c : codes) {
     EXPECT_NE(describe(c), "unknown error");
   }
+}
+
+TEST_F(WeightsRefuse, NonFiniteWeightsAreRefusedWithTheTensorsName) {
+  struct Case {
+    std::size_t tensor;
+    std::size_t element;
+    float value;
+    const char* text;
+  };
+  for (const Case c : {Case{1, 5, std::numeric_limits<float>::quiet_NaN(), "nan"},
+                       Case{2, 36863, std::numeric_limits<float>::infinity(), "inf"},
+                       Case{4, 0, -std::numeric_limits<float>::infinity(), "-inf"}}) {
+    Sample bad = sample_;
+    bad.data[c.tensor][c.element] = c.value;
+    const Error e = load(bad.bytes());
+    const std::string name = bad.names[c.tensor];
+    SCOPED_TRACE(name);
+    expect(e, ErrorCode::non_finite, "non-finite weights: tensor '" + name + "' holds " + c.text);
+    expect(e, ErrorCode::non_finite, "at element " + std::to_string(c.element) + " of ");
+    EXPECT_EQ(describe(e.code()), "non-finite weights");
+  }
+  // The largest finite values and denormals load.
+  Sample edge = sample_;
+  edge.data[0][0] = std::numeric_limits<float>::max();
+  edge.data[0][1] = -std::numeric_limits<float>::max();
+  edge.data[0][2] = std::numeric_limits<float>::denorm_min();
+  EXPECT_TRUE(load(edge.bytes()).ok());
 }
 
 }  // namespace

@@ -23,6 +23,7 @@ enum class ErrorCode : std::uint8_t {
   missing_tensor,         // the caller expects a tensor the file lacks
   wrong_shape,            // a tensor's shape differs from the caller's expectation
   invalid_argument,       // writer or folding input that cannot be stored or folded
+  non_finite,             // a tensor holds a NaN or an infinity
 };
 
 [[nodiscard]] std::string_view describe(ErrorCode code) noexcept;
