@@ -1,10 +1,8 @@
 #include <cstdio>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <optional>
 
 #include "mixsup/eval/devkit_files.hpp"
-#include "mixsup/kitti/format_error.hpp"
 
 namespace mixsup::eval::devkit {
 namespace {
@@ -139,15 +137,7 @@ std::string to_json_text(const Result& r) {
 }
 
 void write_json(const std::filesystem::path& file, const Result& r) {
-  const std::string text = to_json_text(r);
-  std::ofstream out(file, std::ios::binary);
-  if (!out) {
-    throw kitti::FileError(file, "cannot open for writing");
-  }
-  out.write(text.data(), static_cast<std::streamsize>(text.size()));
-  if (!out) {
-    throw kitti::FileError(file, "write failed");
-  }
+  write_text(file, to_json_text(r));
 }
 
 }  // namespace mixsup::eval::devkit

@@ -174,7 +174,10 @@ std::string to_json(const EvalResult& r) {
 }
 
 void write_json(const std::filesystem::path& file, const EvalResult& result) {
-  const std::string text = to_json(result);
+  write_text(file, to_json(result));
+}
+
+void write_text(const std::filesystem::path& file, const std::string& text) {
   std::ofstream out(file, std::ios::binary);
   if (!out) {
     throw kitti::FileError(file, "cannot open for writing");

@@ -20,4 +20,7 @@ namespace mixsup::eval {
 // Throws kitti::FileError when the file cannot be written.
 void write_json(const std::filesystem::path& file, const EvalResult& result);
 
+// Writes `text` to `file` whole; throws kitti::FileError when it cannot.
+void write_text(const std::filesystem::path& file, const std::string& text);
+
 }  // namespace mixsup::eval
