@@ -302,7 +302,8 @@ CloudFault parse_layout(const sensor_msgs_msg_dds__PointCloud2_& msg, std::uint6
 }
 
 std::size_t read_points(const sensor_msgs_msg_dds__PointCloud2_& msg, const CloudLayout& layout,
-                        std::span<geometry::Point> out, ReadStats& stats) noexcept {
+                        const PointBox& box, std::span<geometry::Point> out,
+                        ReadStats& stats) noexcept {
   stats = ReadStats{};
   // parse_layout proved height * row_step <= data._length (< 2^32), so every offset below
   // fits size_t and stays inside the data.
@@ -321,6 +322,11 @@ std::size_t read_points(const sensor_msgs_msg_dds__PointCloud2_& msg, const Clou
         continue;
       }
       ++stats.finite;
+      if (!(x >= box.x_min && x < box.x_max && y >= box.y_min && y < box.y_max && z >= box.z_min &&
+            z < box.z_max)) {
+        ++stats.outside;
+        continue;
+      }
       if (written == room) {
         ++stats.over_capacity;
         continue;
@@ -334,6 +340,11 @@ std::size_t read_points(const sensor_msgs_msg_dds__PointCloud2_& msg, const Clou
   }
   stats.written = written;
   return written;
+}
+
+std::size_t read_points(const sensor_msgs_msg_dds__PointCloud2_& msg, const CloudLayout& layout,
+                        std::span<geometry::Point> out, ReadStats& stats) noexcept {
+  return read_points(msg, layout, PointBox{}, out, stats);
 }
 
 std::size_t read_points(const sensor_msgs_msg_dds__PointCloud2_& msg, const CloudLayout& layout,

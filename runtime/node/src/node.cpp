@@ -120,6 +120,14 @@ std::string Node::create(const NodeOptions& o, std::unique_ptr<Node>& out) {
     return o.weights + ": " + e.message;
   }
 
+  const detectors::PillarGrid& g = n->pipeline_->model_config().grid;
+  n->grid_ = {.x_min = g.x_min,
+              .x_max = g.x_max,
+              .y_min = g.y_min,
+              .y_max = g.y_max,
+              .z_min = g.z_min,
+              .z_max = g.z_max};
+
   if (const std::string e = warm_up(*n->pipeline_); !e.empty()) {
     return e;
   }
@@ -194,10 +202,14 @@ void Node::ingest(std::int64_t taken_ns) noexcept {
     counters_->clouds_no_slot.add();
     return;
   }
+  // Culled to the model's grid while copied: the slot's room holds in-grid points only, so a
+  // dense cloud cannot lose an in-grid sector to the points before it.
   dds::ReadStats read;
-  (void)dds::read_points(msg, layout, slot.storage(), read);
-  slot.set_count(read.finite);
+  (void)dds::read_points(msg, layout, grid_, slot.storage(), read);
+  slot.set_count(read.written + read.over_capacity);
   counters_->points_non_finite.add(read.non_finite);
+  counters_->points_out_of_grid.add(read.outside);
+  counters_->points_over_capacity.add(read.over_capacity);
   counters_->points_intensity_clamped.add(read.intensity_clamped);
   if (layout.intensity_type == 0) {
     counters_->clouds_intensity_filled.add();
@@ -267,6 +279,8 @@ NodeCounts Node::counts() const noexcept {
   }
   c.clouds_no_slot = counters_->clouds_no_slot.value();
   c.points_non_finite = counters_->points_non_finite.value();
+  c.points_out_of_grid = counters_->points_out_of_grid.value();
+  c.points_over_capacity = counters_->points_over_capacity.value();
   c.points_intensity_clamped = counters_->points_intensity_clamped.value();
   c.clouds_intensity_filled = counters_->clouds_intensity_filled.value();
   c.published = counters_->published.value();

@@ -69,11 +69,13 @@ std::string Node::status_line(const NodeCounts& now, const NodeCounts& before, d
 std::string Node::report(const NodeCounts& c) {
   std::string out = "pipeline (the first 2 frames are the start-up warm-up):\n";
   out += runtime::format(c.pipeline);
-  char buf[768];
+  char buf[1024];
   std::snprintf(
       buf, sizeof buf,
       "node: %llu clouds taken, %llu refused, %llu without a slot, %llu non-finite points "
       "skipped; %llu DetectedObjects published (%llu objects), %llu failed\n"
+      "node: points: %llu outside the model's grid (culled on copy), %llu in it beyond the "
+      "frame slot's room\n"
       "node: intensity: %llu points clamped to [0, 1], %llu clouds without it (filled)\n"
       "node: take -> publish p50 %.2f ms, p90 %.2f ms, p99 %.2f ms, max %.2f ms (%llu sets)\n"
       "node: drops by reason: %s\n",
@@ -84,6 +86,8 @@ std::string Node::report(const NodeCounts& c) {
       static_cast<unsigned long long>(c.published),
       static_cast<unsigned long long>(c.objects_published),
       static_cast<unsigned long long>(c.publish_failed),
+      static_cast<unsigned long long>(c.points_out_of_grid),
+      static_cast<unsigned long long>(c.points_over_capacity),
       static_cast<unsigned long long>(c.points_intensity_clamped),
       static_cast<unsigned long long>(c.clouds_intensity_filled), ms(c.take_to_publish.p50_ns),
       ms(c.take_to_publish.p90_ns), ms(c.take_to_publish.p99_ns), ms(c.take_to_publish.max_ns),

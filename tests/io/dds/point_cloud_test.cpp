@@ -423,6 +423,96 @@ TEST(DdsReadPoints, TruncatesToTheOutputAndSaysHowManyThereWere) {
   }
 }
 
+TEST(DdsReadPoints, BoxIsHalfOpenLikeThePillarisersGrid) {
+  const PointBox box{
+      .x_min = 0.0F, .x_max = 10.0F, .y_min = -5.0F, .y_max = 5.0F, .z_min = -3.0F, .z_max = 1.0F};
+  const std::vector<geometry::Point> points = {
+      {0.0F, -5.0F, -3.0F, 0.1F},                           // every minimum: in
+      {std::nextafter(10.0F, 0.0F), 4.999F, 0.999F, 0.2F},  // just below the maxima: in
+      {10.0F, 0.0F, 0.0F, 0.3F},                            // x = x_max: out
+      {5.0F, 5.0F, 0.0F, 0.4F},                             // y = y_max: out
+      {5.0F, 0.0F, 1.0F, 0.5F},                             // z = z_max: out
+      {std::nextafter(0.0F, -1.0F), 0.0F, 0.0F, 0.6F},      // just below x_min: out
+      {5.0F, 0.0F, -3.5F, 0.7F},                            // below z_min: out
+      {5.0F, 0.0F, 0.0F, 0.8F},                             // in
+  };
+  Sample<PointCloud2Msg> msg;
+  make_standard_cloud(msg.get(), points);
+  CloudLayout layout;
+  ASSERT_EQ(parse_layout(msg.get(), kCap, layout), CloudFault::none);
+  std::vector<geometry::Point> out(8);
+  ReadStats stats;
+  ASSERT_EQ(read_points(msg.get(), layout, box, out, stats), 3U);
+  EXPECT_EQ(stats.finite, 8U);
+  EXPECT_EQ(stats.outside, 5U);
+  EXPECT_EQ(stats.over_capacity, 0U);
+  EXPECT_TRUE(same_bits(out[0], points[0]));
+  EXPECT_TRUE(same_bits(out[1], points[1]));
+  EXPECT_TRUE(same_bits(out[2], points[7]));
+}
+
+// A 128-beam, 260k-point scan that starts behind the vehicle: the first quarter of it (65k
+// points) lies outside the grid. A room just larger than the in-grid points holds all of them
+// when culled on copy, and loses part of the in-grid sector when copied as the points come.
+TEST(DdsReadPoints, DenseCloudKeepsEveryInGridPointWhenCulled) {
+  constexpr std::size_t kBeams = 128;
+  constexpr std::size_t kColumns = 2032;  // 260,096 points
+  const PointBox grid{.x_min = 0.0F,
+                      .x_max = 69.12F,
+                      .y_min = -39.68F,
+                      .y_max = 39.68F,
+                      .z_min = -3.0F,
+                      .z_max = 1.0F};
+  auto inside = [&grid](const geometry::Point& p) {
+    return p.x >= grid.x_min && p.x < grid.x_max && p.y >= grid.y_min && p.y < grid.y_max &&
+           p.z >= grid.z_min && p.z < grid.z_max;
+  };
+  std::vector<geometry::Point> points;
+  points.reserve(kBeams * kColumns);
+  for (std::size_t c = 0; c < kColumns; ++c) {
+    // Azimuth from pi (behind) round to 3 pi: the front (x > 0) is the middle of the scan.
+    const double a = 3.14159265358979 * (1.0 + 2.0 * static_cast<double>(c) / kColumns);
+    for (std::size_t b = 0; b < kBeams; ++b) {
+      const double r = 5.0 + 0.3 * static_cast<double>(b);
+      points.push_back({static_cast<float>(r * std::cos(a)), static_cast<float>(r * std::sin(a)),
+                        -1.5F + 0.01F * static_cast<float>(b), 0.5F});
+    }
+  }
+  std::size_t in_grid = 0;
+  for (const geometry::Point& p : points) {
+    in_grid += inside(p) ? 1 : 0;
+  }
+  ASSERT_GT(in_grid, 50'000U);
+  ASSERT_LT(in_grid, points.size() / 2);
+  Sample<PointCloud2Msg> msg;
+  make_standard_cloud(msg.get(), points);
+  CloudLayout layout;
+  ASSERT_EQ(parse_layout(msg.get(), kCap, layout), CloudFault::none);
+  const std::size_t room = in_grid + 1000;
+  std::vector<geometry::Point> out(room);
+  ReadStats stats;
+  ASSERT_EQ(read_points(msg.get(), layout, grid, out, stats), in_grid);
+  EXPECT_EQ(stats.finite, points.size());
+  EXPECT_EQ(stats.outside, points.size() - in_grid);
+  EXPECT_EQ(stats.over_capacity, 0U);
+  for (std::size_t i = 0; i < in_grid; ++i) {
+    ASSERT_TRUE(inside(out[i])) << i;
+  }
+  // Without culling, the room fills with the points behind the vehicle first.
+  ASSERT_EQ(read_points(msg.get(), layout, out, stats), room);
+  EXPECT_EQ(stats.over_capacity, points.size() - room);
+  std::size_t kept_in_grid = 0;
+  for (const geometry::Point& p : out) {
+    kept_in_grid += inside(p) ? 1 : 0;
+  }
+  EXPECT_LT(kept_in_grid + 50'000U, in_grid);
+  // Culled into a smaller room: in-grid points beyond it are over capacity, counted apart.
+  out.resize(10'000);
+  ASSERT_EQ(read_points(msg.get(), layout, grid, out, stats), 10'000U);
+  EXPECT_EQ(stats.outside, points.size() - in_grid);
+  EXPECT_EQ(stats.over_capacity, in_grid - 10'000U);
+}
+
 TEST(DdsReadPoints, EmptyCloudIsFine) {
   Sample<PointCloud2Msg> msg;
   make_standard_cloud(msg.get(), {});

@@ -14,6 +14,7 @@
 #include "mixsup/testing/threads.hpp"
 
 #include "dds_loop.hpp"
+#include "driver_layouts.hpp"
 
 namespace mixsup::dds {
 namespace {
@@ -81,6 +82,56 @@ TEST_F(DdsTakeHeap, CountsHeapCallsOfWriteAndTake) {
   std::printf("take into an empty sample: %llu allocations\n",
               static_cast<unsigned long long>(control.allocations));
   EXPECT_GE(control.allocations, 6U);  // data, fields, four names, frame_id
+}
+
+// The reader's own code on a driver layout: layout check with intensity options, conversion,
+// clamping and culling to a grid touch no heap (no DDS here: runs under qemu as well).
+TEST_F(DdsTakeHeap, ParseLayoutAndReadPointsAllocateNothing) {
+  const testing::DriverLayout autoware = testing::driver_layouts()[1];
+  const testing::DriverLayout ouster = testing::driver_layouts()[5];
+  ASSERT_EQ(autoware.name, "Autoware PointXYZIRC");
+  ASSERT_EQ(ouster.name, "Ouster (ring UINT16)");
+  std::vector<testing::ScenePoint> scene;
+  for (int i = 0; i < 20'000; ++i) {
+    const auto f = static_cast<float>(i);
+    scene.push_back({0.01F * f - 50.0F, 0.003F * f - 30.0F, -1.0F, static_cast<std::uint8_t>(i)});
+  }
+  Sample<PointCloud2Msg> a;
+  testing::make_driver_cloud(a.get(), autoware, scene, false);
+  Sample<PointCloud2Msg> b;
+  testing::make_driver_cloud(b.get(), ouster, scene, true);
+  std::vector<geometry::Point> out(4'000);  // fewer than the 6,912 in-grid points
+  const PointBox grid{.x_min = 0.0F,
+                      .x_max = 69.12F,
+                      .y_min = -39.68F,
+                      .y_max = 39.68F,
+                      .z_min = -3.0F,
+                      .z_max = 1.0F};
+  ReadStats sa;
+  ReadStats sb;
+  CloudFault fa = CloudFault::empty_fields;
+  CloudFault fb = CloudFault::empty_fields;
+  CloudFault fc = CloudFault::none;
+  mixsup::testing::HeapCounts counts;
+  {
+    mixsup::testing::CountHeapCalls count;
+    CloudLayout layout;
+    fa = parse_layout(a.get(), 1'000'000, layout, {.scale = 0.5F / 255.0F});
+    (void)read_points(a.get(), layout, grid, out, sa);
+    fb = parse_layout(b.get(), 1'000'000, layout, {.field = "reflectivity"});
+    (void)read_points(b.get(), layout, grid, out, sb);
+    fc = parse_layout(b.get(), 1'000'000, layout,
+                      {.field = "signal", .missing = MissingIntensity::refuse});
+    counts = count.counts();
+  }
+  EXPECT_EQ(counts.allocations, 0U);
+  EXPECT_EQ(counts.frees, 0U);
+  EXPECT_EQ(fa, CloudFault::none);
+  EXPECT_EQ(fb, CloudFault::none);
+  EXPECT_EQ(fc, CloudFault::missing_intensity);
+  EXPECT_GT(sa.outside, 0U);
+  EXPECT_GT(sa.over_capacity, 0U);
+  EXPECT_GT(sb.written, 0U);
 }
 
 }  // namespace

@@ -130,5 +130,59 @@ TEST_F(DriverLayoutsDetect, RawUint8IntensityWouldHaveChangedTheDetections) {
   EXPECT_TRUE(differs);
 }
 
+TEST_F(DriverLayoutsDetect, CullingToTheGridOnCopyKeepsTheDetectionsAndTheSector) {
+  // 6,000 points past the grid's far edge come first in the cloud; the room is the model's
+  // max_points (2,048). Culled on copy, the in-grid points all fit and the detections are
+  // bit-identical to the frame's own; copied as they come, the room fills with the far points.
+  const detectors::PillarGrid& g = model_.config.grid;
+  const std::vector<geometry::Point> frame = testing::synthetic_frame(777, 1500);
+  std::vector<geometry::Point> in_grid;
+  for (const geometry::Point& p : frame) {
+    if (p.x >= g.x_min && p.x < g.x_max && p.y >= g.y_min && p.y < g.y_max && p.z >= g.z_min &&
+        p.z < g.z_max) {
+      in_grid.push_back(p);
+    }
+  }
+  std::vector<geometry::Point> cloud;
+  for (int i = 0; i < 6000; ++i) {
+    cloud.push_back({g.x_max + 1.0F + 0.001F * static_cast<float>(i), 0.0F, -1.0F, 0.5F});
+  }
+  cloud.insert(cloud.end(), frame.begin(), frame.end());
+  dds::Sample<dds::PointCloud2Msg> msg;
+  ASSERT_TRUE(dds::reserve_point_cloud(msg.get(), static_cast<std::uint32_t>(cloud.size())));
+  ASSERT_EQ(dds::fill_cloud(cloud, 0, "lidar", msg.get()), cloud.size());
+  dds::CloudLayout layout;
+  ASSERT_EQ(dds::parse_layout(msg.get(), 1'000'000, layout), dds::CloudFault::none);
+  const auto room = static_cast<std::size_t>(model_.config.capacity.max_points);
+  ASSERT_LT(in_grid.size(), room);
+
+  std::vector<geometry::Point> culled(room);
+  dds::ReadStats stats;
+  const dds::PointBox box{.x_min = g.x_min,
+                          .x_max = g.x_max,
+                          .y_min = g.y_min,
+                          .y_max = g.y_max,
+                          .z_min = g.z_min,
+                          .z_max = g.z_max};
+  culled.resize(dds::read_points(msg.get(), layout, box, culled, stats));
+  EXPECT_EQ(culled.size(), in_grid.size());
+  EXPECT_EQ(stats.outside, cloud.size() - in_grid.size());
+  EXPECT_EQ(stats.over_capacity, 0U);
+  const std::vector<detectors::Detection> want = detect(frame);
+  const std::vector<detectors::Detection> got = detect(culled);
+  ASSERT_FALSE(want.empty());
+  ASSERT_EQ(got.size(), want.size());
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].score, want[i].score) << i;
+    EXPECT_EQ(got[i].box.x, want[i].box.x) << i;
+    EXPECT_EQ(got[i].cls, want[i].cls) << i;
+  }
+
+  std::vector<geometry::Point> uncut(room);
+  uncut.resize(dds::read_points(msg.get(), layout, uncut, stats));
+  EXPECT_EQ(stats.over_capacity, cloud.size() - room);
+  EXPECT_NE(detect(uncut).size(), want.size());  // nothing in the grid reached the network
+}
+
 }  // namespace
 }  // namespace mixsup::runtime

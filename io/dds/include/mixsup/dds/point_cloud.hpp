@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <string_view>
 
@@ -88,19 +89,37 @@ struct CloudLayout {
                                       std::uint64_t max_points, CloudLayout& out,
                                       const IntensityOptions& intensity = {}) noexcept;
 
+// The region points are kept in, half-open on every axis like the detector's grid (min <= v <
+// max, the pillariser's own test): culling with the model's grid while copying keeps exactly
+// the points the pillariser would keep, so the output's room holds in-grid points only. The
+// default keeps every finite point.
+struct PointBox {
+  float x_min = -std::numeric_limits<float>::infinity();
+  float x_max = std::numeric_limits<float>::infinity();
+  float y_min = -std::numeric_limits<float>::infinity();
+  float y_max = std::numeric_limits<float>::infinity();
+  float z_min = -std::numeric_limits<float>::infinity();
+  float z_max = std::numeric_limits<float>::infinity();
+};
+
 // What one read_points call saw.
 struct ReadStats {
   std::size_t finite = 0;             // points with finite x, y and z
   std::size_t non_finite = 0;         // skipped: x, y or z not finite
+  std::size_t outside = 0;            // finite points outside the box (skipped)
   std::size_t written = 0;            // points written to out
-  std::size_t over_capacity = 0;      // finite points beyond out.size()
+  std::size_t over_capacity = 0;      // finite points inside the box beyond out.size()
   std::size_t intensity_clamped = 0;  // written points whose converted intensity lay outside
                                       // [0, 1] or was not finite (then clamped, or 0)
 };
 
-// Writes the cloud's points with finite x, y and z into out (up to out.size()), in row-major
-// order, intensity converted as the layout says; returns how many were written. `layout` must
-// come from parse_layout of this very message.
+// Writes the cloud's points with finite x, y and z inside `box` into out (up to out.size()), in
+// row-major order, intensity converted as the layout says; returns how many were written.
+// `layout` must come from parse_layout of this very message.
+std::size_t read_points(const sensor_msgs_msg_dds__PointCloud2_& msg, const CloudLayout& layout,
+                        const PointBox& box, std::span<geometry::Point> out,
+                        ReadStats& stats) noexcept;
+// The same with the default box (every finite point).
 std::size_t read_points(const sensor_msgs_msg_dds__PointCloud2_& msg, const CloudLayout& layout,
                         std::span<geometry::Point> out, ReadStats& stats) noexcept;
 

@@ -65,6 +65,8 @@ struct NodeCounts {
   std::array<std::uint64_t, kCloudFaults> rejected_by{};
   std::uint64_t clouds_no_slot = 0;            // no free frame slot (counted by the pool as well)
   std::uint64_t points_non_finite = 0;         // skipped by the reader
+  std::uint64_t points_out_of_grid = 0;        // finite, outside the model's grid: culled on copy
+  std::uint64_t points_over_capacity = 0;      // in the grid, beyond the frame slot's room
   std::uint64_t points_intensity_clamped = 0;  // converted intensity outside [0, 1], clamped
   std::uint64_t clouds_intensity_filled = 0;   // served without an intensity field (the fill)
   std::uint64_t published = 0;                 // DetectedObjects written
@@ -97,8 +99,9 @@ class Node {
  private:
   struct Dds;  // the participant, topics, reader and writers, and the pre-sized samples
   struct Counters {
-    runtime::Counter clouds_taken, clouds_no_slot, points_non_finite, points_intensity_clamped,
-        clouds_intensity_filled, published, publish_failed, objects_published;
+    runtime::Counter clouds_taken, clouds_no_slot, points_non_finite, points_out_of_grid,
+        points_over_capacity, points_intensity_clamped, clouds_intensity_filled, published,
+        publish_failed, objects_published;
     std::array<runtime::Counter, kCloudFaults> rejected_by{};
     runtime::LatencyHistogram take_to_publish;
   };
@@ -114,6 +117,7 @@ class Node {
   std::unique_ptr<Dds> dds_;
   std::unique_ptr<Counters> counters_;
   dds::IntensityOptions intensity_;  // its field views options_.intensity_field
+  dds::PointBox grid_;               // the model's grid: points outside are culled on copy
   // The sensor stamp of frame id k lives at stamps_[k % size]: the reader writes it before
   // submitting the frame, the writer reads it for the frame's detections.
   std::unique_ptr<std::array<std::atomic<std::int64_t>, 256>> stamps_;
