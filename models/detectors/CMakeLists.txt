@@ -3,6 +3,7 @@
 mixsup_library(mixsup_detectors ROOM models
   SOURCES
     src/architecture.cpp
+    src/clean.cpp
     src/config.cpp
     src/decode.cpp
     src/inference.cpp

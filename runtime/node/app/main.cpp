@@ -76,6 +76,22 @@ int main(int argc, char** argv) {
                  "Intensity of every point of a cloud without the field, in [0, 1]")
       ->check(CLI::Range(0.0F, 1.0F))
       ->capture_default_str();
+  app.add_option("--min-score", o.min_score, "Objects scoring below this are not published")
+      ->check(CLI::Range(0.0F, 1.0F))
+      ->capture_default_str();
+  app.add_option("--duplicate-distance", o.duplicate_distance,
+                 "An object of another class than a better one whose BEV centre lies within "
+                 "this many metres of it is a duplicate, dropped (0: off)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--duplicate-iou", o.duplicate_iou,
+                 "... or whose BEV IoU with it is above this (1: off)")
+      ->check(CLI::Range(0.0F, 1.0F))
+      ->capture_default_str();
+  app.add_option("--max-objects", o.max_objects,
+                 "Objects per message at most, the best kept (0: the model's post_max); a cut "
+                 "is counted")
+      ->capture_default_str();
   app.add_option("--worker-cpu", o.worker_cpu, "Pin the worker thread to this core (-1: no)");
   app.add_option("--reader-cpu", o.reader_cpu, "Pin the DDS reader thread to this core");
   app.add_option("--writer-cpu", o.writer_cpu, "Pin the DDS writer thread to this core");

@@ -110,6 +110,10 @@ std::string Node::create(const NodeOptions& o, std::unique_ptr<Node>& out) {
   runtime::PipelineConfig pc;
   pc.max_points = o.max_points;
   pc.deadline_ns = o.deadline_ms * 1'000'000;
+  pc.output = {.min_score = o.min_score,
+               .duplicate_distance = o.duplicate_distance,
+               .duplicate_iou = o.duplicate_iou,
+               .max_objects = o.max_objects};
   if (o.worker_cpu >= 0 || o.realtime) {
     d.worker = std::make_unique<PinnedWorker>(o.worker_cpu, o.realtime, o.priority);
     pc.observer = d.worker.get();

@@ -103,6 +103,13 @@ StartError Pipeline::build(const detectors::Config& model_config, nn::Graph grap
     return fail(Status::invalid_argument, "model config: " + std::string(problem));
   }
   config_.max_points = mc.capacity.max_points;
+  if (const char* problem = detectors::check(config.output); problem != nullptr) {
+    return fail(Status::invalid_argument, std::string("output: ") + problem);
+  }
+  const auto post_max_objects = static_cast<std::size_t>(mc.decode.post_max);
+  if (config_.output.max_objects == 0 || config_.output.max_objects > post_max_objects) {
+    config_.output.max_objects = post_max_objects;
+  }
   const SlotPoolConfig fc = frames_config(config_, mc.capacity.max_points);
   const SlotPoolConfig dc = detection_pool_config(config_, mc.decode.post_max);
   if (validate(fc) != Status::ok) {
@@ -295,9 +302,20 @@ Status Pipeline::run_frame(FrameSlot& frame) noexcept {
     return released;
   }
 
+  detectors::CleanStats cs;
+  const std::size_t kept = detectors::clean_detections(
+      std::span<Detection>(buffers_.detections.data(), dr.count), config_.output, cs);
+  ex.detections_non_finite.add(cs.non_finite);
+  ex.detections_below_score.add(cs.below_score);
+  ex.detections_duplicate.add(cs.duplicates);
+  ex.detections_capped.add(cs.capped);
+  if (cs.capped > 0) {
+    ex.frames_capped.add();
+  }
+
   DetectionSlot out;
   if (detections_.acquire(out) == Status::ok) {
-    out.append(std::span<const Detection>(buffers_.detections.data(), dr.count));
+    out.append(std::span<const Detection>(buffers_.detections.data(), kept));
     out.header().id = id;
     out.header().stamp_ns = stamp;
     ex.detections_out.add(out.header().count);
@@ -374,6 +392,11 @@ PipelineCounts Pipeline::counts() const noexcept {
   c.frames_network_failed = ex.frames_network_failed.value();
   c.frames_empty = ex.frames_empty.value();
   c.detections_out = ex.detections_out.value();
+  c.detections_non_finite = ex.detections_non_finite.value();
+  c.detections_below_score = ex.detections_below_score.value();
+  c.detections_duplicate = ex.detections_duplicate.value();
+  c.detections_capped = ex.detections_capped.value();
+  c.frames_capped = ex.frames_capped.value();
   return c;
 }
 
@@ -403,6 +426,19 @@ std::string format(const PipelineCounts& c) {
       static_cast<unsigned long long>(c.detections_out));
   if (n > 0) {
     out.append(line, static_cast<std::size_t>(n) < sizeof line ? static_cast<std::size_t>(n)
+                                                               : sizeof line - 1);
+  }
+  const int m = std::snprintf(
+      line, sizeof line,
+      "output: detections dropped: below min score %llu, duplicates across classes %llu, "
+      "non-finite %llu, over the cap %llu (in %llu frames)\n",
+      static_cast<unsigned long long>(c.detections_below_score),
+      static_cast<unsigned long long>(c.detections_duplicate),
+      static_cast<unsigned long long>(c.detections_non_finite),
+      static_cast<unsigned long long>(c.detections_capped),
+      static_cast<unsigned long long>(c.frames_capped));
+  if (m > 0) {
+    out.append(line, static_cast<std::size_t>(m) < sizeof line ? static_cast<std::size_t>(m)
                                                                : sizeof line - 1);
   }
   return out;

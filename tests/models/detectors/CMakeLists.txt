@@ -1,6 +1,7 @@
 mixsup_test(detectors_test
   SOURCES
     architecture_test.cpp
+    clean_test.cpp
     config_test.cpp
     decode_test.cpp
     pillarize_test.cpp

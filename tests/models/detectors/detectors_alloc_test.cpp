@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "mixsup/detectors/clean.hpp"
 #include "mixsup/detectors/decode.hpp"
 #include "mixsup/detectors/pillarize.hpp"
 #include "mixsup/nn/aligned_buffer.hpp"
@@ -70,9 +71,15 @@ TEST_F(DetectorsAllocTest, PillarizeAndDecodeAllocateNothing) {
   std::vector<geometry::BevFootprint> footprints(n);
   std::vector<Detection> out(static_cast<std::size_t>(config.decode.post_max));
 
+  // The output cleaning as the node runs it (every step switched on).
+  const CleanOptions clean{
+      .min_score = 0.3F, .duplicate_distance = 0.5F, .duplicate_iou = 0.5F, .max_objects = 20};
+
   HeapCounts counts;
   PillarStats ps;
   DecodeResult dr;
+  std::size_t cleaned = 0;
+  CleanStats cs;
   {
     CountHeapCalls scope;
     for (int rep = 0; rep < 3; ++rep) {
@@ -80,6 +87,7 @@ TEST_F(DetectorsAllocTest, PillarizeAndDecodeAllocateNothing) {
       dr =
           decode(config, ht, rt,
                  {logits, classes, pixels, order, boxes, scores, nms_order, keep, footprints}, out);
+      cleaned = clean_detections(std::span(out.data(), dr.count), clean, cs);
     }
     counts = scope.counts();
   }
@@ -88,6 +96,8 @@ TEST_F(DetectorsAllocTest, PillarizeAndDecodeAllocateNothing) {
   EXPECT_GT(ps.pillars, 1000);
   EXPECT_GT(dr.candidates, n) << "the pre_max cut must have been exercised";
   EXPECT_GT(dr.count, 0U);
+  EXPECT_GT(cleaned, 0U);
+  EXPECT_LE(cleaned, dr.count);
 }
 
 }  // namespace

@@ -88,6 +88,9 @@ Result run(bool sabotage) {
   CountingObserver observer(sabotage);
   PipelineConfig pc;
   pc.observer = &observer;
+  // The node's output step with every part switched on, the cap below post_max (16).
+  pc.output = {
+      .min_score = 0.5F, .duplicate_distance = 0.5F, .duplicate_iou = 0.3F, .max_objects = 3};
   std::unique_ptr<Pipeline> p;
   const StartError e = Pipeline::create(std::move(model), pc, p);
   EXPECT_TRUE(e.ok()) << e.message;
@@ -184,6 +187,8 @@ TEST(PipelineHotPathTest, ThousandFramesOnTheWorkerTakeNoHeapAndNoMutex) {
   EXPECT_GT(c.base.points_out_of_range, 0U);
   EXPECT_GT(c.base.points_nan_inf, 0U);
   EXPECT_EQ(c.frames_network_failed, 0U);
+  EXPECT_GT(c.detections_duplicate, 0U);  // the output step's suppression and cap ran
+  EXPECT_GT(c.frames_capped, 0U);
   std::printf("%s", format(c).c_str());
 }
 

@@ -134,6 +134,46 @@ TEST_F(PipelineTest, DetectionsEqualInferenceOnTheSameWeights) {
   EXPECT_GT(c.base.points_out_of_range, 0U);  // the synthetic ring reaches past the grid
 }
 
+TEST_F(PipelineTest, OutputStepIsCleanDetectionsOfTheInferencesDetections) {
+  // The cap (5) below post_max (16); the random weights score 0.8 to 0.95, so 0.9 cuts some.
+  PipelineConfig pc;
+  pc.output = {
+      .min_score = 0.9F, .duplicate_distance = 0.5F, .duplicate_iou = 0.3F, .max_objects = 5};
+  const std::unique_ptr<Pipeline> p = make(pc);
+  ASSERT_TRUE(p);
+  Reference ref;
+  detectors::CleanStats sum;
+  std::size_t frames_capped = 0;
+  std::size_t total = 0;
+  for (std::uint64_t f = 1; f <= 12; ++f) {
+    const std::vector<geometry::Point> points = synthetic_frame(200 + f, 400 + 100 * f);
+    const std::vector<Detection> got = run_one(*p, points, f);
+    std::vector<Detection> want = ref.run(points);
+    detectors::CleanStats cs;
+    want.resize(detectors::clean_detections(want, pc.output, cs));
+    expect_same(got, want, f);
+    EXPECT_LE(got.size(), 5U);
+    for (const Detection& d : got) {
+      EXPECT_GE(d.score, 0.9F);
+    }
+    sum.below_score += cs.below_score;
+    sum.duplicates += cs.duplicates;
+    sum.capped += cs.capped;
+    frames_capped += cs.capped > 0 ? 1 : 0;
+    total += got.size();
+  }
+  EXPECT_GT(total, 0U);
+  const PipelineCounts c = p->counts();
+  EXPECT_EQ(c.detections_out, total);
+  EXPECT_EQ(c.detections_below_score, sum.below_score);
+  EXPECT_EQ(c.detections_duplicate, sum.duplicates);
+  EXPECT_EQ(c.detections_capped, sum.capped);
+  EXPECT_EQ(c.frames_capped, frames_capped);
+  EXPECT_EQ(c.detections_non_finite, 0U);
+  EXPECT_GT(c.detections_below_score, 0U);
+  EXPECT_NE(format(c).find("output: detections dropped: below min score"), std::string::npos);
+}
+
 TEST_F(PipelineTest, ProcessOneWithNothingWaitingIsEmpty) {
   const std::unique_ptr<Pipeline> p = make();
   ASSERT_TRUE(p);
@@ -278,6 +318,13 @@ TEST_F(PipelineTest, BadConfigurationsAreRefusedWithAMessage) {
   pc.max_points = -1;
   e = Pipeline::create(load(), pc, p);
   EXPECT_EQ(e.status, Status::invalid_argument);
+  EXPECT_FALSE(p);
+
+  pc = {};
+  pc.output.min_score = -0.5F;
+  e = Pipeline::create(load(), pc, p);
+  EXPECT_EQ(e.status, Status::invalid_argument);
+  EXPECT_NE(e.message.find("output: min score"), std::string::npos) << e.message;
   EXPECT_FALSE(p);
 
   // A lookup without the tensors: the binding names one.

@@ -45,6 +45,14 @@ struct NodeOptions {
   std::string intensity_field;
   bool refuse_missing_intensity = false;
   float intensity_fill = 0.0F;
+  // The objects published (runtime/node/README.md, "Clean outputs"): below min_score dropped;
+  // an object of another class than a better one whose BEV centre lies within
+  // duplicate_distance metres or whose BEV IoU with it exceeds duplicate_iou dropped; at most
+  // max_objects per message (0: the model's post_max); every drop counted by reason.
+  float min_score = 0.3F;
+  float duplicate_distance = 0.5F;
+  float duplicate_iou = 0.5F;
+  std::uint32_t max_objects = 0;
   int worker_cpu = -1;  // >= 0: pin the thread to that core
   int reader_cpu = -1;
   int writer_cpu = -1;

@@ -27,6 +27,7 @@
 #include <string_view>
 #include <thread>
 
+#include "mixsup/detectors/clean.hpp"
 #include "mixsup/detectors/config.hpp"
 #include "mixsup/detectors/decode.hpp"
 #include "mixsup/detectors/inference.hpp"
@@ -69,7 +70,11 @@ struct PipelineConfig {
   std::uint32_t detection_slots = 4;        // >= detection_queue_depth + 2
   bool lock_memory = false;                 // mlock the arena (failure is reported, not fatal)
   std::int64_t idle_sleep_ns = 50'000;      // the worker's sleep when no frame waits
-  WorkerObserver* observer = nullptr;       // worker-thread hooks (not owned)
+  // The last step of every frame on the worker (detectors::clean_detections): min score,
+  // class-agnostic duplicates, non-finite boxes, the cap per frame. The defaults change nothing
+  // but drop non-finite detections; max_objects 0 is the model's post_max.
+  detectors::CleanOptions output{};
+  WorkerObserver* observer = nullptr;  // worker-thread hooks (not owned)
 };
 
 // A start-up failure: what went wrong, for a person.
@@ -89,6 +94,12 @@ struct PipelineCounts {
   std::uint64_t frames_network_failed = 0;        // network or decode returned an error
   std::uint64_t frames_empty = 0;                 // frames with no point kept
   std::uint64_t detections_out = 0;               // detections written to detection slots
+  // Dropped by the output step (PipelineConfig::output), by reason.
+  std::uint64_t detections_non_finite = 0;   // a NaN or infinity in the score or box
+  std::uint64_t detections_below_score = 0;  // under output.min_score
+  std::uint64_t detections_duplicate = 0;    // another class's better detection at the place
+  std::uint64_t detections_capped = 0;       // beyond output.max_objects
+  std::uint64_t frames_capped = 0;           // frames that hit the cap
 };
 
 // Frozen tensors by name (an empty span: absent); spans must outlive the pipeline.
@@ -158,6 +169,8 @@ class Pipeline {
   struct Extra {  // the PipelineCounts counters, bumped by the worker
     Counter points_in, points_kept, points_over_point_capacity, points_over_pillar_capacity;
     Counter frames_network_failed, frames_empty, detections_out;
+    Counter detections_non_finite, detections_below_score, detections_duplicate, detections_capped,
+        frames_capped;
   };
 
   PipelineConfig config_{};
