@@ -3,20 +3,26 @@
 // which frame each stamp carried, so `mixsup listen` can name its result files after the frames.
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <bit>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
 #include "mixsup/dds/entities.hpp"
 #include "mixsup/dds/point_cloud.hpp"
 #include "mixsup/dds/sample.hpp"
+#include "mixsup/dds/time.hpp"
 #include "mixsup/kitti/dataset.hpp"
 #include "mixsup/kitti/velodyne.hpp"
 
@@ -39,8 +45,146 @@ struct ReplayArgs {
   double wait_subscribers = 5.0;
   std::string manifest;
   std::size_t malformed_every = 0;
+  std::string layout = "float";
   bool quiet = false;
 };
+
+// --layout: the point layouts LiDAR drivers publish (io/dds/README.md, "Intensity"), so that a
+// node can be tested on them. Every layout but `float` carries the reflectance as an 8-bit code
+// k = round(255 i): `float8` is mixsup's float layout with reflectance k / 255, the reference
+// the others convert back to with the node's documented options.
+struct LayoutField {
+  const char* name;
+  std::uint32_t offset;
+  std::uint8_t datatype;
+};
+struct DriverLayout {
+  const char* name;
+  std::uint32_t point_step;
+  std::vector<LayoutField> fields;
+};
+
+const std::vector<DriverLayout>& driver_layouts() {
+  using namespace dds::point_field;
+  static const std::vector<DriverLayout> layouts = {
+      {"float8",
+       16,
+       {{"x", 0, kFloat32}, {"y", 4, kFloat32}, {"z", 8, kFloat32}, {"intensity", 12, kFloat32}}},
+      {"autoware",
+       16,
+       {{"x", 0, kFloat32},
+        {"y", 4, kFloat32},
+        {"z", 8, kFloat32},
+        {"intensity", 12, kUint8},
+        {"return_type", 13, kUint8},
+        {"channel", 14, kUint16}}},
+      {"autoware-aedt",
+       32,
+       {{"x", 0, kFloat32},
+        {"y", 4, kFloat32},
+        {"z", 8, kFloat32},
+        {"intensity", 12, kUint8},
+        {"return_type", 13, kUint8},
+        {"channel", 14, kUint16},
+        {"azimuth", 16, kFloat32},
+        {"elevation", 20, kFloat32},
+        {"distance", 24, kFloat32},
+        {"time_stamp", 28, kUint32}}},
+      {"velodyne",
+       32,
+       {{"x", 0, kFloat32},
+        {"y", 4, kFloat32},
+        {"z", 8, kFloat32},
+        {"intensity", 16, kFloat32},
+        {"ring", 20, kUint16},
+        {"time", 24, kFloat32}}},
+      {"ouster",
+       48,
+       {{"x", 0, kFloat32},
+        {"y", 4, kFloat32},
+        {"z", 8, kFloat32},
+        {"intensity", 16, kFloat32},
+        {"t", 20, kUint32},
+        {"reflectivity", 24, kUint16},
+        {"ring", 26, kUint16},
+        {"ambient", 28, kUint16},
+        {"range", 32, kUint32}}},
+      {"pcl",
+       32,
+       {{"x", 0, kFloat32}, {"y", 4, kFloat32}, {"z", 8, kFloat32}, {"intensity", 16, kFloat32}}},
+  };
+  return layouts;
+}
+
+template <class T>
+void put(std::uint8_t* p, T value) {
+  std::memcpy(p, &value, sizeof(T));
+}
+
+// The cloud in `layout` (this host's byte order, one row). Allocates: the replay tool's own.
+void fill_layout(const DriverLayout& layout, const std::vector<geometry::Point>& points,
+                 std::int64_t stamp, const char* frame_id, dds::PointCloud2Msg& msg) {
+  dds::from_ns(stamp, msg.header.stamp);
+  (void)dds::copy_string(msg.header.frame_id, dds::kFrameIdCapacity, frame_id);
+  const auto n_fields = static_cast<std::uint32_t>(layout.fields.size());
+  dds::reserve(msg.fields, n_fields);
+  for (std::uint32_t i = 0; i < n_fields; ++i) {
+    dds_free(msg.fields._buffer[i].name);
+    msg.fields._buffer[i].name = dds_string_dup(layout.fields[i].name);
+    msg.fields._buffer[i].offset = layout.fields[i].offset;
+    msg.fields._buffer[i].datatype = layout.fields[i].datatype;
+    msg.fields._buffer[i].count = 1;
+  }
+  msg.fields._length = n_fields;
+  const auto n = static_cast<std::uint32_t>(points.size());
+  const std::uint32_t bytes = n * layout.point_step;
+  dds::reserve(msg.data, bytes);
+  msg.data._length = bytes;
+  std::memset(msg.data._buffer, 0, bytes);
+  const std::string_view name = layout.name;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const geometry::Point& q = points[i];
+    std::uint8_t* p = msg.data._buffer + std::size_t{i} * layout.point_step;
+    put(p + 0, q.x);
+    put(p + 4, q.y);
+    put(p + 8, q.z);
+    const long code = std::lround(std::clamp(q.intensity, 0.0F, 1.0F) * 255.0F);
+    const auto k = static_cast<std::uint8_t>(code);
+    const float reflectance = static_cast<float>(k) * (1.0F / 255.0F);
+    if (name == "float8") {
+      put(p + 12, reflectance);
+    } else if (name == "autoware" || name == "autoware-aedt") {
+      put(p + 12, k);
+      put(p + 13, std::uint8_t{1});
+      put(p + 14, static_cast<std::uint16_t>(i % 128));
+      if (name == "autoware-aedt") {
+        put(p + 16, std::atan2(q.y, q.x));
+        put(p + 20, 0.0F);
+        put(p + 24, std::hypot(q.x, q.y, q.z));
+        put(p + 28, i);
+      }
+    } else if (name == "velodyne") {
+      put(p + 16, static_cast<float>(k));  // the driver's float 0..255
+      put(p + 20, static_cast<std::uint16_t>(i % 64));
+      put(p + 24, 1e-6F * static_cast<float>(i));
+    } else if (name == "ouster") {
+      put(p + 16, 40.0F * static_cast<float>(k));  // signal photons
+      put(p + 20, i);
+      put(p + 24, static_cast<std::uint16_t>(k * 257U));  // 255 -> 65535
+      put(p + 26, static_cast<std::uint16_t>(i % 128));
+      put(p + 28, std::uint16_t{300});
+      put(p + 32, static_cast<std::uint32_t>(1000.0F * std::hypot(q.x, q.y, q.z)));
+    } else {  // pcl
+      put(p + 16, reflectance);
+    }
+  }
+  msg.height = 1;
+  msg.width = n;
+  msg.is_bigendian = std::endian::native == std::endian::big;
+  msg.point_step = layout.point_step;
+  msg.row_step = bytes;
+  msg.is_dense = true;
+}
 
 // Test aid (--malformed-every): spoils one header field of a valid cloud, a different way each
 // time, so a node's refusal counters can be checked per reason.
@@ -109,6 +253,17 @@ void run_replay(const ReplayArgs& a) {
                              " points does not fit one PointCloud2");
   }
   dds::PointCloud2Msg& msg = sample.get();
+  const DriverLayout* layout = nullptr;
+  if (a.layout != "float") {
+    for (const DriverLayout& l : driver_layouts()) {
+      if (a.layout == l.name) {
+        layout = &l;
+      }
+    }
+    if (layout == nullptr) {
+      throw std::runtime_error("--layout " + a.layout + ": unknown layout");
+    }
+  }
 
   const std::string topic_name = dds::Topic::dds_topic_name(a.topic);
   if (a.wait_subscribers > 0.0) {
@@ -154,7 +309,11 @@ void run_replay(const ReplayArgs& a) {
     next += period;
     const std::size_t f = sent % clouds.size();
     const std::int64_t stamp = wall_ns();
-    dds::fill_cloud(clouds[f], stamp, a.frame_id.c_str(), msg);
+    if (layout == nullptr) {
+      dds::fill_cloud(clouds[f], stamp, a.frame_id.c_str(), msg);
+    } else {
+      fill_layout(*layout, clouds[f], stamp, a.frame_id.c_str(), msg);
+    }
     const bool spoilt = a.malformed_every > 0 && (sent + 1) % a.malformed_every == 0;
     if (spoilt) {
       (void)spoil(msg, malformed);
@@ -211,6 +370,14 @@ void add_replay(CLI::App& app) {
                   "Write one line per cloud: stamp (ns) and frame id, for mixsup listen");
   cmd->add_option("--malformed-every", a->malformed_every,
                   "Test aid: spoil every K-th cloud's header (each time another way)");
+  cmd->add_option("--layout", a->layout,
+                  "Point layout: float (x y z intensity FLOAT32), or a driver's with the "
+                  "reflectance as an 8-bit code: float8, autoware (PointXYZIRC), autoware-aedt "
+                  "(PointXYZIRCAEDT), velodyne (intensity FLOAT32 0..255), ouster "
+                  "(reflectivity UINT16), pcl (PointXYZI)")
+      ->check(CLI::IsMember(
+          {"float", "float8", "autoware", "autoware-aedt", "velodyne", "ouster", "pcl"}))
+      ->capture_default_str();
   cmd->add_flag("--quiet", a->quiet, "No progress lines");
   cmd->callback([a] {
     install_stop_handlers();
