@@ -34,17 +34,18 @@ enum class CloudFault : std::uint8_t {
 // The model's intensity convention is reflectance in [0, 1] (KITTI's, what the shipped weights
 // were trained on). A cloud's intensity of any numeric datatype is converted to it: the raw
 // value times a scale (IntensityOptions::scale, else the datatype's default below), clamped to
-// [0, 1]; a non-finite value reads as 0.
+// [0, 1] (a NaN reads as 0, an infinity clamps like any value out of range).
 //
 //   datatype  default scale    so that
 //   INT8      1 / 127          127 -> 1 (negative values clamp to 0)
-//   UINT8     1 / 255          255 -> 1 (Autoware PointXYZIRC, Livox)
+//   UINT8     1 / 255          255 -> 1 (Autoware PointXYZIRC)
 //   INT16     1 / 32767
 //   UINT16    1 / 65535        65535 -> 1 (Ouster reflectivity)
 //   INT32     1 / 2147483647
 //   UINT32    1 / 4294967295
-//   FLOAT32   1                passed through (KITTI, mixsup replay); Velodyne's 0..255 float
-//   FLOAT64   1                needs scale = 1 / 255
+//   FLOAT32   1                passed through (KITTI, mixsup replay)
+//   FLOAT64   1                passed through
+// Velodyne's driver sends FLOAT32 0..255: it needs scale = 1 / 255.
 enum class MissingIntensity : std::uint8_t {
   fill,    // a cloud without an intensity field is served, every point's intensity = fill
   refuse,  // it is refused with CloudFault::missing_intensity
@@ -125,7 +126,7 @@ std::size_t read_points(const sensor_msgs_msg_dds__PointCloud2_& msg, const Clou
 
 // Writes the cloud's points with finite x, y and z into out (up to out.size()), in row-major
 // order; counts the others in non_finite. Returns how many finite points the cloud holds,
-// which exceeds out.size() when the cloud was truncated. A non-finite intensity reads as 0
+// which exceeds out.size() when the cloud was truncated. A NaN intensity reads as 0
 // (the pillar features would carry a NaN into every layer). `layout` must come from
 // parse_layout of this very message. (The ReadStats overload above, without its counts.)
 [[nodiscard]] std::size_t read_points(const sensor_msgs_msg_dds__PointCloud2_& msg,
