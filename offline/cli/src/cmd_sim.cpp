@@ -25,6 +25,8 @@ struct SimArgs {
   std::size_t frames = 10;
   std::uint64_t seed = 0;
   std::size_t first = 0;
+  std::string sensor = "hdl64e";
+  float mount_height = 0.0F;  // 0: the sensor preset's
 };
 
 std::string frame_id(std::size_t i) {
@@ -34,8 +36,12 @@ std::string frame_id(std::size_t i) {
 }
 
 void run_sim(const SimArgs& a) {
-  const sim::ScenePreset preset = sim::preset(a.preset);  // throws naming the valid presets
-  const sim::SensorConfig sensor;
+  const sim::ScenePreset preset = sim::preset(a.preset);    // throws naming the valid presets
+  sim::SensorConfig sensor = sim::sensor_preset(a.sensor);  // throws naming the valid ones
+  if (a.mount_height > 0.0F) {
+    sensor.mount_height = a.mount_height;
+  }
+  sim::validate(sensor);
   std::filesystem::create_directories(a.out);
   // Its 2-D boxes are projections of a 360-degree world: `mixsup eval --protocol auto` must
   // pick the synthetic rules for it.
@@ -57,9 +63,10 @@ void run_sim(const SimArgs& a) {
   }
   progress.finish();
   std::printf(
-      "wrote %zu frames of preset '%s' (seed %llu) to %s: %.0f points and %.1f objects "
-      "per frame\n",
-      a.frames, a.preset.c_str(), static_cast<unsigned long long>(a.seed), a.out.c_str(),
+      "wrote %zu frames of preset '%s' (seed %llu, sensor %s at %.2f m) to %s: %.0f points and "
+      "%.1f objects per frame\n",
+      a.frames, a.preset.c_str(), static_cast<unsigned long long>(a.seed), a.sensor.c_str(),
+      static_cast<double>(sensor.mount_height), a.out.c_str(),
       a.frames > 0 ? static_cast<double>(points) / static_cast<double>(a.frames) : 0.0,
       a.frames > 0 ? static_cast<double>(objects) / static_cast<double>(a.frames) : 0.0);
 }
@@ -83,6 +90,14 @@ void add_sim(CLI::App& app) {
   cmd->add_option("--seed", a->seed, "Seed of the run")->capture_default_str();
   cmd->add_option("--first", a->first, "Index of the first frame (its file name and seed)")
       ->capture_default_str();
+  std::string sensors;
+  for (const std::string& name : sim::sensor_preset_names()) {
+    sensors += (sensors.empty() ? "" : ", ") + name;
+  }
+  cmd->add_option("--sensor", a->sensor, "LiDAR beam pattern: " + sensors)->capture_default_str();
+  cmd->add_option("--mount-height", a->mount_height,
+                  "Sensor height above the road in metres (default: 1.73, KITTI's)")
+      ->check(CLI::Range(0.1F, 10.0F));
   cmd->callback([a] { run_sim(*a); });
 }
 

@@ -131,6 +131,62 @@ std::vector<float> hdl64e_elevations_deg() {
   return e;
 }
 
+namespace {
+std::vector<float> evenly(int n, double top, double bottom) {
+  std::vector<float> e;
+  e.reserve(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    e.push_back(static_cast<float>(top + (bottom - top) * i / (n - 1)));
+  }
+  return e;
+}
+}  // namespace
+
+std::vector<float> hdl32e_elevations_deg() {
+  return evenly(32, 10.67, -30.67);
+}
+
+std::vector<float> vlp16_elevations_deg() {
+  return evenly(16, 15.0, -15.0);
+}
+
+std::vector<float> os1_128_elevations_deg() {
+  return evenly(128, 22.5, -22.5);
+}
+
+std::vector<std::string> sensor_preset_names() {
+  return {"hdl64e", "hdl32e", "vlp16", "os1-128"};
+}
+
+SensorConfig sensor_preset(std::string_view name) {
+  SensorConfig c;  // HDL-64E: the defaults
+  if (name == "hdl64e") {
+    return c;
+  }
+  if (name == "hdl32e") {
+    c.elevation_deg = hdl32e_elevations_deg();
+    c.columns = 2250;  // 0.16 degrees at 10 Hz
+    c.max_range = 100.0F;
+    return c;
+  }
+  if (name == "vlp16") {
+    c.elevation_deg = vlp16_elevations_deg();
+    c.columns = 1800;  // 0.2 degrees at 10 Hz
+    c.max_range = 100.0F;
+    return c;
+  }
+  if (name == "os1-128") {
+    c.elevation_deg = os1_128_elevations_deg();
+    c.columns = 2048;
+    return c;
+  }
+  std::string valid;
+  for (const std::string& n : sensor_preset_names()) {
+    valid += (valid.empty() ? "" : ", ") + n;
+  }
+  throw std::invalid_argument("unknown sensor '" + std::string(name) + "' (valid: " + valid + ")");
+}
+
 void validate(const SensorConfig& c) {
   const auto fail = [](const std::string& what) {
     throw std::invalid_argument("SensorConfig: " + what);

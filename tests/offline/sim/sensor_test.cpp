@@ -286,5 +286,81 @@ TEST(SensorTest, CalibIsKittiFrameZero) {
   EXPECT_DOUBLE_EQ(c.r0_rect(0, 1), 0.01009263);
 }
 
+// Flat ground only: every return lies on the road plane, on one of the preset's beams, and every
+// beam that can reach the ground within range does.
+TEST(SensorPresets, BeamTablesAndMountHeightPutPointsWhereGeometrySays) {
+  for (const std::string& name : sensor_preset_names()) {
+    for (const float mount : {1.73F, 1.40F, 2.10F}) {
+      SensorConfig s = sensor_preset(name);
+      s.mount_height = mount;
+      s.range_noise = 0.0F;
+      s.dropout = 0.0F;
+      s.columns = 360;
+      Scene scene;  // the ground, flat (no curb), nothing on it
+      scene.ground.curb_height = 0.0F;
+      const io::Frame f = render_frame(scene, s, 1, "000000");
+      ASSERT_FALSE(f.points.empty()) << name;
+      std::vector<int> hits(s.elevation_deg.size(), 0);
+      for (const geometry::Point& p : f.points) {
+        ASSERT_NEAR(p.z, -mount, 1e-3) << name << " at " << mount;
+        const double e = std::atan2(p.z, std::hypot(p.x, p.y)) * 180.0 / std::numbers::pi;
+        std::size_t best = 0;
+        for (std::size_t b = 1; b < s.elevation_deg.size(); ++b) {
+          if (std::fabs(e - s.elevation_deg[b]) < std::fabs(e - s.elevation_deg[best])) {
+            best = b;
+          }
+        }
+        ASSERT_NEAR(e, s.elevation_deg[best], 1e-3) << name;
+        ++hits[best];
+      }
+      for (std::size_t b = 0; b < s.elevation_deg.size(); ++b) {
+        const double down = -s.elevation_deg[b] * std::numbers::pi / 180.0;
+        const double range = down > 0 ? mount / std::sin(down) : 1e9;
+        const bool reachable = range >= s.min_range + 0.01 && range <= s.max_range - 0.01;
+        // Terrain drops 5 % of its returns by itself (the material's own dropout).
+        if (reachable) {
+          EXPECT_GT(hits[b], s.columns * 85 / 100)
+              << name << " beam " << b << " at " << s.elevation_deg[b] << " deg, range " << range;
+        } else {
+          EXPECT_EQ(hits[b], 0) << name << " beam " << b << " at " << s.elevation_deg[b];
+        }
+      }
+    }
+  }
+}
+
+TEST(SensorPresets, TablesFollowTheDataSheets) {
+  const auto check = [](const std::string& name, std::size_t beams, float top, float bottom) {
+    const SensorConfig s = sensor_preset(name);
+    ASSERT_EQ(s.elevation_deg.size(), beams) << name;
+    EXPECT_NEAR(s.elevation_deg.front(), top, 1e-4) << name;
+    EXPECT_NEAR(s.elevation_deg.back(), bottom, 1e-4) << name;
+    EXPECT_NO_THROW(validate(s));
+  };
+  check("hdl64e", 64, 2.0F, -24.9F);
+  check("hdl32e", 32, 10.67F, -30.67F);
+  check("vlp16", 16, 15.0F, -15.0F);
+  check("os1-128", 128, 22.5F, -22.5F);
+  EXPECT_NEAR(sensor_preset("hdl32e").elevation_deg[1] - sensor_preset("hdl32e").elevation_deg[0],
+              -4.0F / 3.0F, 1e-3);
+  EXPECT_EQ(sensor_preset("hdl64e").elevation_deg, SensorConfig{}.elevation_deg);
+  try {
+    (void)sensor_preset("hdl-65");
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("vlp16"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SensorPresets, SameSeedSameFrameAndMoreBeamsMorePoints) {
+  const ScenePreset p = preset("default");
+  const io::Frame a = simulate_frame(p, sensor_preset("vlp16"), 5, "000005");
+  const io::Frame b = simulate_frame(p, sensor_preset("vlp16"), 5, "000005");
+  ASSERT_EQ(a.points.size(), b.points.size());
+  EXPECT_EQ(std::memcmp(a.points.data(), b.points.data(), a.points.size() * sizeof a.points[0]), 0);
+  const io::Frame dense = simulate_frame(p, sensor_preset("os1-128"), 5, "000005");
+  EXPECT_GT(dense.points.size(), 4 * a.points.size());
+}
+
 }  // namespace
 }  // namespace mixsup::sim

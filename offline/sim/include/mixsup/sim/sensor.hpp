@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "mixsup/io/difficulty.hpp"
@@ -18,6 +19,13 @@ namespace mixsup::sim {
 // Velodyne HDL-64E-like: 32 upper lasers from +2 to -8.33 degrees (1/3 degree apart) and 32
 // lower ones from -8.83 to -24.9 degrees (about 0.52 degrees apart).
 [[nodiscard]] std::vector<float> hdl64e_elevations_deg();
+
+// Velodyne HDL-32E: 32 lasers from +10.67 to -30.67 degrees, 4/3 degree apart.
+[[nodiscard]] std::vector<float> hdl32e_elevations_deg();
+// Velodyne VLP-16: 16 lasers from +15 to -15 degrees, 2 degrees apart.
+[[nodiscard]] std::vector<float> vlp16_elevations_deg();
+// Ouster OS1-128 (uniform beam spacing): 128 beams over +22.5 .. -22.5 degrees.
+[[nodiscard]] std::vector<float> os1_128_elevations_deg();
 
 struct SensorConfig {
   std::vector<float> elevation_deg = hdl64e_elevations_deg();  // one entry per beam
@@ -31,6 +39,11 @@ struct SensorConfig {
 
 // Throws std::invalid_argument naming the bad field.
 void validate(const SensorConfig& config);
+
+// A named sensor (offline/sim/README.md has the table): "hdl64e" (the default config),
+// "hdl32e", "vlp16", "os1-128". Throws std::invalid_argument naming the valid names.
+[[nodiscard]] SensorConfig sensor_preset(std::string_view name);
+[[nodiscard]] std::vector<std::string> sensor_preset_names();
 
 // KITTI's definitions, restated for synthetic objects (offline/sim/README.md):
 // visible fraction = rays that see the object first / rays that would hit it with nothing else
