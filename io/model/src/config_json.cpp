@@ -114,6 +114,7 @@ void read(const json& j, MissingSizePrior missing_prior, detectors::Config& c) {
   b.get("up_channels", c.backbone.up_channels);
   b.get("head_channels", c.backbone.head_channels);
   b.get("box_head_channels", c.backbone.box_head_channels);
+  b.get("direction_bins", c.backbone.direction_bins);
   b.get("bn_momentum", c.backbone.bn_momentum);
   b.finish();
   Fields d(sub("decode"), "decode");
@@ -151,7 +152,7 @@ void read(const json& j, MissingSizePrior missing_prior, detectors::Config& c) {
 }  // namespace
 
 std::string config_to_json(const detectors::Config& c) {
-  const json j = {
+  json j = {
       {"grid",
        {{"x_min", c.grid.x_min},
         {"x_max", c.grid.x_max},
@@ -182,6 +183,10 @@ std::string config_to_json(const detectors::Config& c) {
           {kClassNames[1], c.decode.size_prior[1]},
           {kClassNames[2], c.decode.size_prior[2]}}}}},
   };
+  // Written only when on, so the configs of models without it keep their bytes.
+  if (c.backbone.direction_bins != 0) {
+    j["backbone"]["direction_bins"] = c.backbone.direction_bins;
+  }
   return j.dump(2);
 }
 

@@ -39,6 +39,9 @@ nn::Graph build_graph(const Config& config) {
   const int box =
       b.box_head_channels > 0 ? g.conv2d("head.box", neck, b.box_head_channels, 3, 1, bn) : shared;
   g.mark_output(g.conv2d(std::string(kRegressionOutput), box, kRegressionChannels, 3, 1, logits));
+  if (b.direction_bins == 2) {
+    g.mark_output(g.conv2d(std::string(kDirectionOutput), box, 2, 3, 1, logits));
+  }
   return g;
 }
 

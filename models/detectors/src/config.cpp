@@ -65,6 +65,7 @@ std::string_view validate(const Config& config) noexcept {
                 b.convs[static_cast<std::size_t>(i)] >= 0;
   }
   widths_ok = widths_ok && b.box_head_channels >= 0 && b.box_head_channels <= 1024;
+  widths_ok = widths_ok && (b.direction_bins == 0 || b.direction_bins == 2);
   if (!widths_ok || b.pfn_channels > 1024 || b.head_channels > 1024) {
     return "backbone: channel counts must be in [1, 1024] and conv counts >= 0";
   }

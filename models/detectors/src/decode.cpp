@@ -42,13 +42,34 @@ geometry::Box decode_box(const Config& config, std::int32_t cls, std::int32_t ro
   };
 }
 
+std::int32_t direction_bin(float yaw) noexcept {
+  constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
+  double a = std::fmod(static_cast<double>(yaw) - kDirectionOffset, kTwoPi);
+  if (a < 0.0) {
+    a += kTwoPi;
+  }
+  return a < 0.5 * kTwoPi ? 0 : 1;
+}
+
+float with_direction(float yaw, std::int32_t bin) noexcept {
+  constexpr double kPi = 3.14159265358979323846;
+  double a = std::fmod(static_cast<double>(yaw) - kDirectionOffset, kPi);
+  if (a < 0.0) {
+    a += kPi;
+  }
+  return geometry::normalize_yaw(static_cast<float>(a + kDirectionOffset + (bin == 1 ? kPi : 0.0)));
+}
+
 DecodeResult decode(const Config& config, nn::ConstTensor heatmap, nn::ConstTensor regression,
-                    DecodeScratch scratch, std::span<Detection> out) noexcept {
+                    nn::ConstTensor direction, DecodeScratch scratch,
+                    std::span<Detection> out) noexcept {
   DecodeResult result;
   const std::ptrdiff_t h = config.head_height();
   const std::ptrdiff_t w = config.head_width();
+  const bool has_direction = config.backbone.direction_bins == 2;
   if (!shape_is(heatmap.shape(), h, w, kNumClasses) ||
-      !shape_is(regression.shape(), h, w, kRegressionChannels)) {
+      !shape_is(regression.shape(), h, w, kRegressionChannels) ||
+      (has_direction && !shape_is(direction.shape(), h, w, 2))) {
     result.status = nn::Status::shape_mismatch;
     return result;
   }
@@ -142,6 +163,10 @@ DecodeResult decode(const Config& config, nn::ConstTensor heatmap, nn::ConstTens
     scratch.boxes[i] =
         decode_box(config, scratch.classes[slot], pixel / static_cast<std::int32_t>(w),
                    pixel % static_cast<std::int32_t>(w), v);
+    if (has_direction) {
+      const float* dir = direction.data() + static_cast<std::ptrdiff_t>(pixel) * 2;
+      scratch.boxes[i].yaw = with_direction(scratch.boxes[i].yaw, dir[1] > dir[0] ? 1 : 0);
+    }
     scratch.scores[i] = sigmoid(scratch.logits[slot]);
   }
 

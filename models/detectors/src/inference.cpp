@@ -34,6 +34,9 @@ Inference::Inference(const Config& config, nn::Graph graph)
     : config_(config), graph_(std::move(graph), capacity_of(config)) {
   heatmap_index_ = output_index(graph_.graph(), kHeatmapOutput);
   regression_index_ = output_index(graph_.graph(), kRegressionOutput);
+  if (config_.backbone.direction_bins == 2) {
+    direction_index_ = output_index(graph_.graph(), kDirectionOutput);
+  }
 }
 
 nn::Status Inference::bind(const std::function<std::span<const float>(std::string_view)>& lookup,
@@ -87,8 +90,15 @@ nn::ConstTensor Inference::regression() const noexcept {
   return out.size() > regression_index_ ? out[regression_index_] : nn::ConstTensor{};
 }
 
+nn::ConstTensor Inference::direction() const noexcept {
+  const auto out = graph_.outputs();
+  return config_.backbone.direction_bins == 2 && out.size() > direction_index_
+             ? out[direction_index_]
+             : nn::ConstTensor{};
+}
+
 DecodeResult Inference::postprocess(const InferenceBuffers& buffers) noexcept {
-  return decode(config_, heatmap(), regression(), buffers.decode, buffers.detections);
+  return decode(config_, heatmap(), regression(), direction(), buffers.decode, buffers.detections);
 }
 
 InferenceResult Inference::run(std::span<const geometry::Point> points,

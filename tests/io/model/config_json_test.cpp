@@ -59,6 +59,18 @@ TEST(ConfigJson, AMissingSizePriorIsTheDefaultOrUnitForOldWeightsFiles) {
   EXPECT_TRUE(same(back, unusual()));
 }
 
+TEST(ConfigJson, DirectionBinsRoundTripAndAreWrittenOnlyWhenOn) {
+  detectors::Config c = unusual();
+  EXPECT_EQ(config_to_json(c).find("direction_bins"), std::string::npos);  // old bytes kept
+  c.backbone.direction_bins = 2;
+  detectors::Config back;
+  ASSERT_EQ(config_from_json(config_to_json(c), back), "");
+  EXPECT_EQ(back.backbone.direction_bins, 2);
+  ASSERT_EQ(config_from_json("{}", back), "");
+  EXPECT_EQ(back.backbone.direction_bins, 0);
+  EXPECT_NE(config_from_json(R"({"backbone": {"direction_bins": 3}})", back), "");
+}
+
 TEST(ConfigJson, MissingFieldsTakeTheDefaults) {
   detectors::Config back = unusual();
   ASSERT_EQ(config_from_json(R"({"decode": {"post_max": 50}})", back), "");

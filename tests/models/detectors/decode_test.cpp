@@ -132,6 +132,64 @@ TEST(Decode, SizesAreTheDetectedClassesPriorTimesTheRegressedFactor) {
   EXPECT_FLOAT_EQ(m.out[0].box.l, 0.5F);
 }
 
+TEST(DecodeDirection, BinsAreHalfTurnsFromTheOffset) {
+  constexpr float kPi = 3.14159265F;
+  EXPECT_EQ(direction_bin(kDirectionOffset + 0.01F), 0);
+  EXPECT_EQ(direction_bin(kDirectionOffset - 0.01F), 1);
+  EXPECT_EQ(direction_bin(0.0F), 1);  // 0 lies below the offset: the half turn before it
+  EXPECT_EQ(direction_bin(kPi / 2), 0);
+  EXPECT_EQ(direction_bin(-kPi / 2), 1);
+  EXPECT_EQ(direction_bin(kDirectionOffset + kPi + 0.01F), 1);
+  for (const float yaw : {-3.0F, -1.5F, -0.2F, 0.0F, 0.3F, 1.2F, 2.9F}) {
+    // A yaw keeps itself in its own bin and turns by half a turn into the other.
+    EXPECT_NEAR(with_direction(yaw, direction_bin(yaw)), yaw, 1e-5) << yaw;
+    const float other = with_direction(yaw, 1 - direction_bin(yaw));
+    EXPECT_NEAR(std::fabs(std::remainder(other - yaw, 2 * kPi)), kPi, 1e-5) << yaw;
+    EXPECT_NEAR(with_direction(yaw + kPi, direction_bin(yaw)), yaw, 1e-5) << yaw;
+  }
+}
+
+TEST(DecodeDirection, TheDirectionOutputPicksTheHalfTurn) {
+  Config c = testing::small_config();
+  c.backbone.direction_bins = 2;
+  Maps m(c);
+  m.peak(10, 4, 0, 0.8F, 0.5F, 0.5F, 4.0F, 1.8F, /*yaw=*/0.3F);
+  nn::AlignedBuffer dir(static_cast<std::size_t>(m.h * m.w * 2));
+  std::fill(dir.span().begin(), dir.span().end(), 0.0F);
+  float* at = dir.data() + (10 * m.w + 4) * 2;
+  nn::ConstTensor ht;
+  nn::ConstTensor rt;
+  nn::ConstTensor dt;
+  ASSERT_EQ(nn::make_view(std::as_const(m.heat).span(), {1, m.h, m.w, kNumClasses}, ht),
+            nn::Status::ok);
+  ASSERT_EQ(nn::make_view(std::as_const(m.reg).span(), {1, m.h, m.w, kRegressionChannels}, rt),
+            nn::Status::ok);
+  ASSERT_EQ(nn::make_view(std::as_const(dir).span(), {1, m.h, m.w, 2}, dt), nn::Status::ok);
+  const auto run = [&] {
+    m.out.assign(static_cast<std::size_t>(c.decode.post_max), Detection{});
+    const DecodeResult r = decode(c, ht, rt, dt,
+                                  {m.logits, m.classes, m.pixels, m.order, m.boxes, m.scores,
+                                   m.nms_order, m.keep, m.footprints},
+                                  m.out);
+    EXPECT_EQ(r.count, 1U);
+    return m.out[0].box.yaw;
+  };
+  at[0] = 0.0F;
+  at[1] = 2.0F;  // bin 1, where 0.3 rad lies
+  EXPECT_NEAR(run(), 0.3F, 1e-5);
+  at[0] = 2.0F;  // bin 0: the same axis, facing the other way
+  at[1] = 0.0F;
+  EXPECT_NEAR(run(), 0.3F - 3.14159265F, 1e-5);
+  // A model with a direction output and no direction map is refused, not guessed.
+  m.out.assign(static_cast<std::size_t>(c.decode.post_max), Detection{});
+  EXPECT_EQ(decode(c, ht, rt,
+                   {m.logits, m.classes, m.pixels, m.order, m.boxes, m.scores, m.nms_order, m.keep,
+                    m.footprints},
+                   m.out)
+                .status,
+            nn::Status::shape_mismatch);
+}
+
 TEST(Decode, OnlyLocalMaximaAreCandidates) {
   Maps m(testing::small_config());
   m.peak(5, 5, 0, 0.9F);

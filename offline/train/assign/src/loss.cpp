@@ -1,9 +1,11 @@
 #include "mixsup/train/assign/loss.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 
+#include "mixsup/detectors/decode.hpp"
 #include "mixsup/train/assign/error.hpp"
 
 namespace mixsup::train {
@@ -157,6 +159,43 @@ double l1_loss(std::span<const float> regression, std::span<const RegressionEntr
     }
     sum += yaw_pair_l1(regression.subspan(base + kSinYaw, 2), e, config,
                        grad.empty() ? grad : grad.subspan(base + kSinYaw, 2), inv_n);
+  }
+  return sum * inv_n;
+}
+
+double direction_loss(std::span<const float> direction, std::span<const RegressionEntry> entries,
+                      double normaliser, std::span<float> grad) {
+  if (direction.size() % 2 != 0) {
+    throw AssignError("direction_loss: map of " + std::to_string(direction.size()) +
+                      " values is not a multiple of 2");
+  }
+  if (!grad.empty()) {
+    check_size(grad.size(), direction.size(), "direction_loss: grad");
+    std::fill(grad.begin(), grad.end(), 0.0F);
+  }
+  const std::size_t pixels = direction.size() / 2;
+  const double inv_n = 1.0 / std::max(1.0, normaliser);
+  double sum = 0.0;
+  for (const RegressionEntry& e : entries) {
+    if (e.pixel >= pixels) {
+      throw AssignError("direction_loss: entry at pixel " + std::to_string(e.pixel) +
+                        " of a map of " + std::to_string(pixels));
+    }
+    const auto target = static_cast<std::size_t>(
+        detectors::direction_bin(std::atan2(e.target[kSinYaw], e.target[kCosYaw])));
+    const std::size_t base = static_cast<std::size_t>(e.pixel) * 2;
+    const double a = direction[base];
+    const double b = direction[base + 1];
+    const double m = std::max(a, b);
+    const double log_z = m + std::log(std::exp(a - m) + std::exp(b - m));
+    const std::array<double, 2> logit = {a, b};
+    sum += log_z - logit[target];
+    if (!grad.empty()) {
+      for (std::size_t c = 0; c < 2; ++c) {
+        const double p = std::exp(logit[c] - log_z);
+        grad[base + c] += static_cast<float>((p - (c == target ? 1.0 : 0.0)) * inv_n);
+      }
+    }
   }
   return sum * inv_n;
 }

@@ -70,6 +70,9 @@ void check(const TrainOptions& o, const TrainingData& data) {
   if (!(o.loss.regression.heading_weight >= 0.0 && o.loss.regression.heading_weight <= 1.0)) {
     throw TrainError("train: heading_weight must lie in [0, 1]");
   }
+  if (!(o.loss.direction_weight >= 0.0) || !std::isfinite(o.loss.direction_weight)) {
+    throw TrainError("train: direction_weight must be finite and >= 0");
+  }
   if (o.checkpoint_every < 1 || o.log_every < 1) {
     throw TrainError("train: checkpoint_every and log_every must be >= 1");
   }
@@ -82,7 +85,7 @@ void check(const TrainOptions& o, const TrainingData& data) {
 
 std::string options_fingerprint(const TrainOptions& o) {
   const GlobalAugmentConfig& g = o.augment.global;
-  const json j = {
+  json j = {
       {"model", json::parse(model::config_to_json(o.model))},
       {"augmentation", o.augmentation},
       {"copy_paste", o.augment.copy_paste},
@@ -106,6 +109,10 @@ std::string options_fingerprint(const TrainOptions& o) {
       {"max_grad_norm", o.max_grad_norm},
       {"seed", o.seed},
   };
+  // Only where it matters, so runs without a direction output keep their fingerprints.
+  if (o.model.backbone.direction_bins == 2) {
+    j["direction_weight"] = o.loss.direction_weight;
+  }
   return j.dump();
 }
 
@@ -132,7 +139,12 @@ TrainResult train_detector(const TrainOptions& o, const TrainingData& data,
   // Kaiming's gain suits layers followed by ReLU; the two output layers have none, and at full
   // gain their logits spread so wide that the first steps only unlearn confident false peaks
   // (an initial focal loss in the hundreds). A tenth of it starts near the 0.1 prior.
-  for (const std::string_view head : {detectors::kHeatmapOutput, detectors::kRegressionOutput}) {
+  const bool direction = o.model.backbone.direction_bins == 2;
+  for (const std::string_view head :
+       {detectors::kHeatmapOutput, detectors::kRegressionOutput, detectors::kDirectionOutput}) {
+    if (head == detectors::kDirectionOutput && !direction) {
+      continue;
+    }
     for (float& w : trainer.param(std::string(head) + ".weight").value) {
       w *= kOutputInitScale;
     }
@@ -169,6 +181,7 @@ TrainResult train_detector(const TrainOptions& o, const TrainingData& data,
   std::vector<double> reg_loss(static_cast<std::size_t>(o.replicas));
   const std::size_t hm_size = assign_config.geometry.pixels() * kNumHeatmapChannels;
   const std::size_t reg_size = assign_config.geometry.pixels() * kNumRegressionChannels;
+  const std::size_t dir_size = assign_config.geometry.pixels() * 2;
 
   std::ofstream log(o.out_dir / "train_log.tsv", std::ios::app);
   if (!result.resumed) {
@@ -222,6 +235,7 @@ TrainResult train_detector(const TrainOptions& o, const TrainingData& data,
       const auto r = static_cast<std::size_t>(replica);
       double hm = 0.0;
       double reg = 0.0;
+      double dir = 0.0;
       for (std::size_t k = 0; k < per_replica; ++k) {
         const Targets& t = prepared[r * per_replica + k].targets;
         const std::span<const float> logits = outputs[0].span().subspan(k * hm_size, hm_size);
@@ -233,10 +247,18 @@ TrainResult train_detector(const TrainOptions& o, const TrainingData& data,
         for (float& g : g_reg) {
           g *= static_cast<float>(o.loss.regression_weight);
         }
+        if (direction) {
+          const std::span<float> g_dir = grads[2].span().subspan(k * dir_size, dir_size);
+          dir += direction_loss(outputs[2].span().subspan(k * dir_size, dir_size), t.entries, boxes,
+                                g_dir);
+          for (float& g : g_dir) {
+            g *= static_cast<float>(o.loss.direction_weight);
+          }
+        }
       }
       hm_loss[r] = hm;
       reg_loss[r] = reg;
-      return hm + o.loss.regression_weight * reg;
+      return hm + o.loss.regression_weight * reg + o.loss.direction_weight * dir;
     };
     const double lr = trainer.learning_rate(trainer.steps_done());
     last = trainer.step(inputs, loss);

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "mixsup/detectors/decode.hpp"
 #include "mixsup/labels/random.hpp"
 #include "mixsup/train/assign/assign.hpp"
 #include "mixsup/train/assign/error.hpp"
@@ -242,6 +243,38 @@ TEST(L1LossTest, HeadingWeightGradientMatchesFiniteDifferences) {
       pred, grad,
       [&](const std::vector<float>& v) { return l1_loss(v, s.targets.entries, 2.0, cfg, {}); },
       1e-4);
+}
+
+TEST(DirectionLossTest, CrossEntropyOfTheTargetsHalfTurnWithFiniteDifferenceGradient) {
+  const Scene s = make_scene();
+  ASSERT_EQ(s.targets.entries.size(), 2U);
+  const std::size_t pixels = s.targets.mask.size();
+  std::vector<float> logits = random_values(pixels * 2, -2.0, 2.0, 11);
+  std::vector<float> grad(logits.size());
+  const double n = static_cast<double>(s.targets.num_box_labels);
+  const double loss = direction_loss(logits, s.targets.entries, n, grad);
+  double expected = 0.0;
+  for (const RegressionEntry& e : s.targets.entries) {
+    const double a = logits[e.pixel * 2];
+    const double b = logits[e.pixel * 2 + 1];
+    const int bin = detectors::direction_bin(std::atan2(e.target[kSinYaw], e.target[kCosYaw]));
+    expected += std::log(std::exp(a) + std::exp(b)) - (bin == 0 ? a : b);
+  }
+  EXPECT_NEAR(loss, expected / n, 1e-6);
+  expect_gradient(
+      logits, grad,
+      [&](const std::vector<float>& v) { return direction_loss(v, s.targets.entries, n, {}); },
+      1e-4);
+  for (std::size_t p = 0; p < pixels; ++p) {
+    if (s.targets.mask[p] == 0) {
+      EXPECT_EQ(grad[p * 2], 0.0F);
+      EXPECT_EQ(grad[p * 2 + 1], 0.0F);
+    } else {
+      EXPECT_NEAR(grad[p * 2] + grad[p * 2 + 1], 0.0F, 1e-7);  // softmax minus one-hot sums to 0
+    }
+  }
+  EXPECT_THROW((void)direction_loss(std::vector<float>(3), s.targets.entries, n, {}), AssignError);
+  EXPECT_THROW((void)direction_loss(std::vector<float>(2), s.targets.entries, n, {}), AssignError);
 }
 
 TEST(CenterLossTest, NormalisersArePeaksAndBoxLabels) {

@@ -16,6 +16,8 @@ namespace mixsup::detectors {
 inline constexpr std::string_view kPointsInput = "points";
 inline constexpr std::string_view kHeatmapOutput = "head.heatmap";
 inline constexpr std::string_view kRegressionOutput = "head.regression";
+// Present when Backbone::direction_bins is 2: {1, head_h, head_w, 2} logits.
+inline constexpr std::string_view kDirectionOutput = "head.direction";
 inline constexpr float kHeatmapPriorBias = -2.19F;  // -log((1 - 0.1) / 0.1)
 
 // Throws std::invalid_argument with validate()'s message for a bad config.

@@ -67,6 +67,10 @@ struct Backbone {
   // gets a 3x3 convolution of its own, of this width, so geometry need not share features
   // with the heatmap.
   int box_head_channels = 0;
+  // 0: yaw from (sin, cos) alone, whose sign the points may not tell. 2: a direction output of
+  // two logits beside the regression (SECOND's direction classifier): which half-turn the
+  // heading lies in, from box labels only; decode turns the regressed yaw into that half.
+  int direction_bins = 0;
   // Training only: the running statistics' update rate (CenterPoint's 0.01). A short run needs
   // more, or its eval-form batch norm still remembers the initial statistics.
   float bn_momentum = 0.01F;

@@ -44,11 +44,25 @@ struct DecodeResult {
   std::size_t candidates = 0;  // local maxima above the threshold (before the pre_max cut)
 };
 
-// heatmap: logits {1, head_h, head_w, kNumClasses}; regression {1, head_h, head_w, 8}.
+// heatmap: logits {1, head_h, head_w, kNumClasses}; regression {1, head_h, head_w, 8};
+// direction: {1, head_h, head_w, 2} logits where the config has direction_bins 2, else empty.
 // out holds up to post_max detections.
 [[nodiscard]] DecodeResult decode(const Config& config, nn::ConstTensor heatmap,
-                                  nn::ConstTensor regression, DecodeScratch scratch,
-                                  std::span<Detection> out) noexcept;
+                                  nn::ConstTensor regression, nn::ConstTensor direction,
+                                  DecodeScratch scratch, std::span<Detection> out) noexcept;
+// A model without a direction output.
+[[nodiscard]] inline DecodeResult decode(const Config& config, nn::ConstTensor heatmap,
+                                         nn::ConstTensor regression, DecodeScratch scratch,
+                                         std::span<Detection> out) noexcept {
+  return decode(config, heatmap, regression, nn::ConstTensor{}, scratch, out);
+}
+
+// SECOND's direction bins: bin 0 holds yaws in [offset, offset + pi), bin 1 the other half
+// turn. The offset keeps the bin boundary away from the headings streets have most (0, pi).
+inline constexpr float kDirectionOffset = 0.78539816F;  // pi / 4
+[[nodiscard]] std::int32_t direction_bin(float yaw) noexcept;
+// The yaw of the axis through `yaw` that lies in `bin`, normalised to [-pi, pi).
+[[nodiscard]] float with_direction(float yaw, std::int32_t bin) noexcept;
 
 // The box a regression vector at pixel (row, col) stands for when the heatmap's class is cls
 // (io::ObjectClass; it picks the size prior). The trainer's targets invert it.

@@ -64,6 +64,8 @@ class Inference {
   // The raw head outputs of the last network() call (logits {1,h,w,3}, regression {1,h,w,8}).
   [[nodiscard]] nn::ConstTensor heatmap() const noexcept;
   [[nodiscard]] nn::ConstTensor regression() const noexcept;
+  // {1,h,w,2} direction logits, or empty when the model has no direction output.
+  [[nodiscard]] nn::ConstTensor direction() const noexcept;
   [[nodiscard]] int failed_node() const noexcept { return graph_.failed_node(); }
 
  private:
@@ -71,6 +73,7 @@ class Inference {
   nn::FrozenGraph graph_;
   std::size_t heatmap_index_ = 0;
   std::size_t regression_index_ = 1;
+  std::size_t direction_index_ = 0;  // meaningful when config_.backbone.direction_bins == 2
 };
 
 // Heap-owned buffers of the sizes an Inference needs (offline tools and tests).

@@ -54,10 +54,22 @@ struct RegressionLossConfig {
                              std::span<const RegressionEntry> entries, double normaliser,
                              const RegressionLossConfig& config, std::span<float> grad);
 
+// direction: the head's [rows, cols, 2] direction logits (detectors::kDirectionOutput). The
+// softmax cross-entropy, at each entry's pixel, of the direction bin of the entry's target yaw
+// (detectors::direction_bin): box labels only, as MixSup's geometry. grad (same size, or empty)
+// is overwritten: zero except at the entries' pixels. Throws AssignError for a size mismatch or
+// a pixel outside the map.
+[[nodiscard]] double direction_loss(std::span<const float> direction,
+                                    std::span<const RegressionEntry> entries, double normaliser,
+                                    std::span<float> grad);
+
 struct CenterLossConfig {
   FocalLossConfig focal{};
   RegressionLossConfig regression{};
   double regression_weight = 0.25;  // CenterPoint's loc weight in total = hm + w * loc
+  // total += direction_weight * direction_loss where the model has a direction output
+  // (SECOND / OpenPCDet's dir_weight).
+  double direction_weight = 0.2;
 };
 
 struct CenterLoss {
