@@ -49,9 +49,10 @@ void reserve_detected_objects(autoware_perception_msgs_msg_dds__DetectedObjects_
   }
 }
 
-std::size_t fill_detected_objects(
-    std::span<const detectors::Detection> dets, std::int64_t stamp_ns, const char* frame_id,
-    autoware_perception_msgs_msg_dds__DetectedObjects_& msg) noexcept {
+std::size_t fill_detected_objects(std::span<const detectors::Detection> dets, std::int64_t stamp_ns,
+                                  const char* frame_id,
+                                  autoware_perception_msgs_msg_dds__DetectedObjects_& msg,
+                                  bool heading_sign_known) noexcept {
   from_ns(stamp_ns, msg.header.stamp);
   (void)copy_string(msg.header.frame_id, kFrameIdCapacity, frame_id);
   const std::size_t capacity = msg.objects._buffer == nullptr ? 0 : msg.objects._maximum;
@@ -79,10 +80,11 @@ std::size_t fill_detected_objects(
     pose.orientation.z = std::sin(half_yaw);
     pose.orientation.w = std::cos(half_yaw);
     kin.has_position_covariance = false;
-    // SIGN_UNKNOWN, as Autoware's own CenterPoint node reports: the head regresses sin/cos of
-    // the heading, but front and back of a box look alike in a point cloud and 180-degree
-    // flips are common, so the tracker should settle the sign from motion.
-    kin.orientation_availability = orientation_availability::kSignUnknown;
+    // Without a direction output SIGN_UNKNOWN, as Autoware's own CenterPoint node reports:
+    // sin/cos of the heading alone leave front and back of a box alike in a point cloud and
+    // 180-degree flips common, so the tracker should settle the sign from motion.
+    kin.orientation_availability = heading_sign_known ? orientation_availability::kAvailable
+                                                      : orientation_availability::kSignUnknown;
     kin.has_twist = false;
     kin.has_twist_covariance = false;
 

@@ -43,6 +43,18 @@ TEST(DdsDetections, LabelsMapBothWays) {
   }
 }
 
+TEST(DdsDetections, HeadingSignIsAvailableOnlyFromAModelWithADirectionOutput) {
+  const auto dets = some_detections(3);
+  Sample<DetectedObjectsMsg> msg;
+  reserve_detected_objects(msg.get(), 4);
+  ASSERT_EQ(fill_detected_objects(dets, 1, "base_link", msg.get(), true), 3U);
+  EXPECT_EQ(msg->objects._buffer[2].kinematics.orientation_availability,
+            orientation_availability::kAvailable);
+  ASSERT_EQ(fill_detected_objects(dets, 1, "base_link", msg.get(), false), 3U);
+  EXPECT_EQ(msg->objects._buffer[2].kinematics.orientation_availability,
+            orientation_availability::kSignUnknown);
+}
+
 TEST(DdsDetections, RoundTrip) {
   const auto dets = some_detections(12);
   Sample<DetectedObjectsMsg> msg;

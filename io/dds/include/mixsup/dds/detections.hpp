@@ -26,9 +26,12 @@ void reserve_detected_objects(autoware_perception_msgs_msg_dds__DetectedObjects_
 // One object per detection, up to the message's capacity; returns how many were written.
 // existence_probability = classification probability = score; pose = box centre and yaw
 // about +z; shape BOUNDING_BOX with dimensions (l, w, h); no covariance, no twist.
+// orientation_availability: AVAILABLE when `heading_sign_known` (a model with a direction
+// output), else SIGN_UNKNOWN.
 std::size_t fill_detected_objects(std::span<const detectors::Detection> dets, std::int64_t stamp_ns,
                                   const char* frame_id,
-                                  autoware_perception_msgs_msg_dds__DetectedObjects_& msg) noexcept;
+                                  autoware_perception_msgs_msg_dds__DetectedObjects_& msg,
+                                  bool heading_sign_known = false) noexcept;
 
 // Back to detections (up to out.size(); returns how many were written): score =
 // existence_probability, class = the most probable classification (-1 when it has none or
