@@ -33,6 +33,7 @@ struct TrainArgs {
   bool no_augment = false;
   bool no_copy_paste = false;
   std::int64_t stop_after = 0;
+  bool direction = false;
 };
 
 std::string clock_text(double s) {
@@ -46,6 +47,9 @@ void run_train(TrainArgs& a) {
   train::TrainOptions& o = a.options;
   if (!a.config.empty()) {
     o.model = read_model_config(a.config);
+  }
+  if (a.direction) {
+    o.model.backbone.direction_bins = 2;
   }
   o.out_dir = a.out;
   o.augmentation = !a.no_augment;
@@ -128,6 +132,12 @@ void add_train(CLI::App& app) {
   cmd->add_option("--heading-weight", o.loss.regression.heading_weight,
                   "Share of the yaw loss that tells front from back (1: plain L1; the rest "
                   "forgives a reversed heading)")
+      ->capture_default_str();
+  cmd->add_flag("--direction", a->direction,
+                "Add a direction output (a 2-bin classifier of the heading's half turn, learnt "
+                "from box labels; the model config's backbone.direction_bins = 2)");
+  cmd->add_option("--direction-weight", o.loss.direction_weight,
+                  "Weight of the direction cross-entropy (models with a direction output)")
       ->capture_default_str();
   cmd->add_option("--seed", o.seed, "Seed of initialisation, order and augmentation")
       ->capture_default_str();

@@ -35,12 +35,13 @@ run("clusters   0\n.*Car +[1-9][0-9]* +1\\.000 +1\\.000 +100\\.0 %" pseudo --dat
 run("trained [0-9]+ steps" train --data ${WORK}/data --labels ${WORK}/labels_st.json --out
     ${WORK}/run_st --config ${WORK}/model.json --epochs 1 --batch 2 --threads 1 --log-every 1)
 # The direction output (a 2-bin classifier beside the yaw) through train, export and detect.
-file(READ ${WORK}/model.json model_json)
-string(REPLACE "\"bn_momentum\": 0.1" "\"bn_momentum\": 0.1, \"direction_bins\": 2" model_dir_json
-               "${model_json}")
-file(WRITE ${WORK}/model_dir.json "${model_dir_json}")
 run("trained [0-9]+ steps" train --data ${WORK}/data --labels ${WORK}/labels.json --out
-    ${WORK}/run_dir --config ${WORK}/model_dir.json --epochs 1 --batch 2 --threads 1 --log-every 1)
+    ${WORK}/run_dir --config ${WORK}/model.json --direction --epochs 1 --batch 2 --threads 1
+    --log-every 1)
+file(READ ${WORK}/run_dir/model_config.json dir_config)
+if(NOT dir_config MATCHES "\"direction_bins\": 2")
+  message(FATAL_ERROR "--direction did not reach the model config: ${dir_config}")
+endif()
 run("wrote 3 result files" detect --weights ${WORK}/run_dir/weights.mixsupw --data ${WORK}/data
     --out ${WORK}/results_dir)
 # auto: `mixsup sim` wrote eval_protocol.txt, so the synthetic rules; said before the table.
