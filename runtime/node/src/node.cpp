@@ -260,7 +260,8 @@ void Node::writer_loop() noexcept {
     const std::uint64_t id = slot.header().id;
     const std::int64_t stamp = (*stamps_)[id % stamps_->size()].load(std::memory_order_relaxed);
     const std::size_t n =
-        dds::fill_detected_objects(slot.items(), stamp, options_.frame_id.c_str(), msg);
+        dds::fill_detected_objects(slot.items(), stamp, options_.frame_id.c_str(), msg,
+                                   pipeline_->model_config().backbone.direction_bins == 2);
     const std::int64_t taken_ns = slot.header().stamp_ns;
     (void)pipeline_->release_detections(slot);
     if (dds_->writer.write(&msg).ok()) {
