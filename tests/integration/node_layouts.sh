@@ -7,13 +7,18 @@
 source "$(dirname "$0")/lib.sh"
 make_data 6
 
+# Every frame must be detected, so the replay leaves the node time for each: a sanitized build
+# runs the network several times slower than the 200 ms of 5 Hz.
+rate=5
+[ "${SANITIZED:-0}" = 1 ] && rate=1
+
 # run TAG LAYOUT NODE-OPTIONS...: one node, listen and replay; results in $WORK/TAG.
 run() {
   local tag=$1 layout=$2
   shift 2
   start_node --quiet "$@"
   start_listen --out "$WORK/$tag" --manifest "$WORK/$tag.manifest" --data "$WORK/data"
-  "$MIXSUP" replay --data "$WORK/data" --domain "$DOMAIN" --rate 5 --layout "$layout" \
+  "$MIXSUP" replay --data "$WORK/data" --domain "$DOMAIN" --rate "$rate" --layout "$layout" \
     --manifest "$WORK/$tag.manifest" --wait-subscribers 20 --quiet > "$WORK/$tag.replay"
   sleep 1.5
   stop_and_wait "$listen_pid" 20
