@@ -98,7 +98,8 @@ TEST_F(DriverLayoutsDetect, EveryLayoutGivesTheFloatLayoutsDetections) {
           EXPECT_NEAR(got[i].score, want[i].score, 1e-4F) << i;
           EXPECT_NEAR(got[i].box.x, want[i].box.x, 1e-4F) << i;
           EXPECT_NEAR(got[i].box.y, want[i].box.y, 1e-4F) << i;
-          EXPECT_NEAR(got[i].box.l, want[i].box.l, 1e-4F) << i;
+          // A size is the exp of a regressed log: aarch64 moved one by 6.7e-4 m of ~4 m.
+          EXPECT_NEAR(got[i].box.l, want[i].box.l, 1e-3F * want[i].box.l) << i;
         }
         compared += got.size();
       }
