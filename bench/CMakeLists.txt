@@ -13,6 +13,8 @@ mixsup_executable(detector_bench ROOM bench SOURCES detector_bench.cpp
                   DEPS mixsup::detectors mixsup::sim mixsup_bench_table)
 mixsup_executable(ring_bench ROOM bench SOURCES ring_bench.cpp
                   DEPS mixsup::runtime_concurrency mixsup_bench_table)
+mixsup_executable(handoff_bench ROOM bench SOURCES handoff_bench.cpp
+                  DEPS mixsup::runtime_concurrency mixsup_bench_table)
 mixsup_executable(runtime_bench ROOM bench SOURCES runtime_bench.cpp
                   DEPS mixsup::runtime_pipeline mixsup::sim mixsup_bench_table)
 if(TARGET mixsup::dds)

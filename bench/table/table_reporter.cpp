@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -14,7 +15,8 @@ struct Row {
   double time;
   const char* unit;
   double items_per_second;
-  double cv;  // coefficient of variation of the repetitions, when known
+  double cv;             // coefficient of variation of the repetitions, when known
+  std::string counters;  // the benchmark's own counters (medians), "name value, ..."
 };
 
 class TableReporter : public benchmark::ConsoleReporter {
@@ -26,9 +28,20 @@ class TableReporter : public benchmark::ConsoleReporter {
       }
       if (run.aggregate_name == "median") {
         const auto it = run.counters.find("items_per_second");
+        std::string counters;
+        for (const auto& [name, counter] : run.counters) {
+          if (name == "items_per_second") {
+            continue;
+          }
+          char value[64];
+          std::snprintf(value, sizeof value, "%s%s %.4g", counters.empty() ? "" : ", ",
+                        name.c_str(), counter.value);
+          counters += value;
+        }
         rows_.push_back({run.run_name.str(), run.GetAdjustedRealTime(),
                          benchmark::GetTimeUnitString(run.time_unit),
-                         it == run.counters.end() ? 0.0 : it->second.value, -1.0});
+                         it == run.counters.end() ? 0.0 : it->second.value, -1.0,
+                         std::move(counters)});
       } else if (run.aggregate_name == "cv" && !rows_.empty() &&
                  rows_.back().name == run.run_name.str()) {
         rows_.back().cv = run.real_accumulated_time;  // a ratio, not a time
@@ -39,7 +52,7 @@ class TableReporter : public benchmark::ConsoleReporter {
 
   void Print(std::string_view title) const {
     std::printf("\n## %.*s (medians)\n\n", static_cast<int>(title.size()), title.data());
-    std::printf("| benchmark | time | items/s | cv |\n|---|---:|---:|---:|\n");
+    std::printf("| benchmark | time | items/s | cv | counters |\n|---|---:|---:|---:|---|\n");
     for (const Row& r : rows_) {
       char items[32] = "";
       if (r.items_per_second > 0.0) {
@@ -49,7 +62,8 @@ class TableReporter : public benchmark::ConsoleReporter {
       if (r.cv >= 0.0) {
         std::snprintf(cv, sizeof cv, "%.1f %%", 100.0 * r.cv);
       }
-      std::printf("| %s | %.4g %s | %s | %s |\n", r.name.c_str(), r.time, r.unit, items, cv);
+      std::printf("| %s | %.4g %s | %s | %s | %s |\n", r.name.c_str(), r.time, r.unit, items, cv,
+                  r.counters.c_str());
     }
   }
 

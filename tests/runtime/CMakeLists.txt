@@ -1,6 +1,7 @@
 mixsup_test(runtime_test
   SOURCES
     arena_test.cpp
+    doorbell_test.cpp
     latency_histogram_test.cpp
     latest_queue_test.cpp
     slot_pool_test.cpp

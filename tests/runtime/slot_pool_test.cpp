@@ -7,6 +7,8 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -231,21 +233,32 @@ TEST(SlotPoolTest, PointsBeyondCapacityAreTruncatedAndCounted) {
   EXPECT_EQ(f.counters.items_truncated.value(), 11U);
 }
 
+// A handle cannot be copied, so no stale second handle to a slot exists; a moved-from one is
+// empty and refused.
+static_assert(!std::is_copy_constructible_v<FrameSlot> && !std::is_copy_assignable_v<FrameSlot>);
+static_assert(std::is_nothrow_move_constructible_v<FrameSlot>);
+
 TEST(SlotPoolTest, HandlesThatAreNotHeldAreRefused) {
   Fixture f(frame_pool_config(4, 0));
   FrameSlot slot;
   EXPECT_EQ(f.pool.submit(slot, 0), Status::bad_slot);  // never acquired
   ASSERT_EQ(f.pool.acquire(slot), Status::ok);
-  FrameSlot copy = slot;
   EXPECT_EQ(f.pool.release(slot), Status::bad_slot);  // held by the producer, not the consumer
-  ASSERT_EQ(f.pool.submit(slot, 0), Status::ok);
-  EXPECT_EQ(f.pool.submit(copy, 0), Status::bad_slot);  // already queued
+  FrameSlot moved = std::move(slot);
+  EXPECT_FALSE(slot.valid());                           // NOLINT(bugprone-use-after-move)
+  EXPECT_EQ(f.pool.submit(slot, 0), Status::bad_slot);  // NOLINT(bugprone-use-after-move)
+  ASSERT_EQ(f.pool.submit(moved, 0), Status::ok);
+  EXPECT_FALSE(moved.valid());
+  EXPECT_EQ(f.pool.submit(moved, 0), Status::bad_slot);  // already queued
   FrameSlot taken;
   ASSERT_EQ(f.pool.take(0, taken), Status::ok);
-  FrameSlot taken_copy = taken;
-  ASSERT_EQ(f.pool.release(taken), Status::ok);
-  EXPECT_EQ(f.pool.release(taken_copy), Status::bad_slot);  // double release
+  FrameSlot other;
+  other = std::move(taken);
+  ASSERT_EQ(f.pool.release(other), Status::ok);
+  EXPECT_EQ(f.pool.release(other), Status::bad_slot);  // double release
+  EXPECT_EQ(f.pool.release(taken), Status::bad_slot);  // NOLINT(bugprone-use-after-move)
   EXPECT_EQ(f.pool.idle_slots(), 3U);
+  EXPECT_EQ(f.counters.recycle_failed.value(), 0U);
 }
 
 // Producer and consumer run flat out; the test tracks who holds each slot with its own

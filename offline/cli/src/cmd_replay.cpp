@@ -45,6 +45,7 @@ struct ReplayArgs {
   double wait_subscribers = 5.0;
   std::string manifest;
   std::size_t malformed_every = 0;
+  std::int64_t stamp_age_ms = 0;
   std::string layout = "float";
   bool quiet = false;
 };
@@ -308,7 +309,7 @@ void run_replay(const ReplayArgs& a) {
     std::this_thread::sleep_until(next);
     next += period;
     const std::size_t f = sent % clouds.size();
-    const std::int64_t stamp = wall_ns();
+    const std::int64_t stamp = wall_ns() - a.stamp_age_ms * 1'000'000;
     if (layout == nullptr) {
       dds::fill_cloud(clouds[f], stamp, a.frame_id.c_str(), msg);
     } else {
@@ -377,6 +378,11 @@ void add_replay(CLI::App& app) {
                   "(reflectivity UINT16), pcl (PointXYZI)")
       ->check(CLI::IsMember(
           {"float", "float8", "autoware", "autoware-aedt", "velodyne", "ouster", "pcl"}))
+      ->capture_default_str();
+  cmd->add_option("--stamp-age-ms", a->stamp_age_ms,
+                  "Stamp each cloud this many ms before it is sent (a late sensor, to test a "
+                  "subscriber's deadline)")
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{86'400'000}))
       ->capture_default_str();
   cmd->add_flag("--quiet", a->quiet, "No progress lines");
   cmd->callback([a] {

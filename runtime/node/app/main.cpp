@@ -50,6 +50,10 @@ int main(int argc, char** argv) {
   app.add_option("--max-points", o.max_points,
                  "Points per frame into the network (0: the model's capacity); more are "
                  "truncated and counted");
+  app.add_option("--max-arena-bytes", o.max_arena_bytes,
+                 "Refuse, before allocating, weights whose memory plan needs a larger arena "
+                 "(0: no limit)")
+      ->capture_default_str();
   app.add_option("--max-cloud-points", o.max_cloud_points, "Clouds with more points are refused")
       ->capture_default_str();
   app.add_option("--max-cloud-bytes", o.max_cloud_bytes,
@@ -57,7 +61,10 @@ int main(int argc, char** argv) {
                  "then grows the buffer once)")
       ->capture_default_str();
   app.add_option("--deadline-ms", o.deadline_ms,
-                 "Frames older than this when the worker takes them are dropped (0: none)");
+                 "Clouds whose header.stamp is older than this when taken (system clock), and "
+                 "frames older than this since their take when the worker takes them, are "
+                 "dropped and counted (0: none; at most 3600000)")
+      ->check(CLI::Range(std::int64_t{0}, mixsup::node::kMaxDeadlineMs));
   app.add_option("--intensity-scale", o.intensity_scale,
                  "Raw intensity x this = the model's reflectance in [0, 1], then clamped (0: the "
                  "datatype's default: UINT8 1/255, UINT16 1/65535, float 1; Velodyne: 1/255)")
@@ -96,10 +103,15 @@ int main(int argc, char** argv) {
   app.add_option("--reader-cpu", o.reader_cpu, "Pin the DDS reader thread to this core");
   app.add_option("--writer-cpu", o.writer_cpu, "Pin the DDS writer thread to this core");
   app.add_flag("--realtime", o.realtime,
-               "SCHED_FIFO for the reader, worker and writer (needs CAP_SYS_NICE)");
-  app.add_option("--priority", o.priority, "SCHED_FIFO priority with --realtime")
+               "SCHED_FIFO for the reader (priority + 1), worker (priority) and writer "
+               "(priority - 1), set as each starts (needs CAP_SYS_NICE)");
+  app.add_option("--priority", o.priority, "The worker's SCHED_FIFO priority with --realtime")
       ->capture_default_str();
-  app.add_flag("--mlock", o.lock_memory, "mlockall after start-up (failure is reported)");
+  app.add_flag("--mlock", o.lock_memory,
+               "mlockall after start-up, the weights read into memory (failure is reported)");
+  app.add_flag("--weights-mmap", o.weights_mmap,
+               "Map the weights file instead of reading it into memory (then the file must not "
+               "be rewritten in place while the node runs); ignored with --mlock");
   app.add_option("--status-period", o.status_period_s, "Seconds between status lines")
       ->capture_default_str();
   app.add_flag("--quiet", o.quiet, "No status line (the status topic is still published)");

@@ -1,5 +1,6 @@
 #include "mixsup/node/node.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -24,11 +25,19 @@ namespace mixsup::node {
 namespace {
 
 constexpr std::int64_t kReaderWaitNs = 100'000'000;  // how soon a stop request is seen
-constexpr auto kWriterIdle = std::chrono::microseconds(100);
+constexpr std::int64_t kWriterWaitNs = 100'000'000;  // as kReaderWaitNs, for the writer
 constexpr std::int64_t kLogEveryNs = 1'000'000'000;  // rate limit of the bad-cloud log line
 constexpr std::size_t kStatusTextBytes = 512;
 
 static_assert(static_cast<std::size_t>(dds::CloudFault::missing_intensity) < kCloudFaults);
+
+// The sensor's clock (ROS 2 stamps are system time), for stamp ages; clock_gettime takes no
+// lock and allocates nothing.
+std::int64_t system_now_ns() noexcept {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
 
 class PinnedWorker : public runtime::WorkerObserver {
  public:
@@ -77,9 +86,7 @@ struct Node::Dds {
   std::unique_ptr<PinnedWorker> worker;
 };
 
-Node::Node()
-    : counters_(std::make_unique<Counters>()),
-      stamps_(std::make_unique<std::array<std::atomic<std::int64_t>, 256>>()) {}
+Node::Node() : counters_(std::make_unique<Counters>()) {}
 
 Node::~Node() {
   stop_threads_.store(true);
@@ -90,6 +97,19 @@ Node::~Node() {
 
 std::string Node::create(const NodeOptions& o, std::unique_ptr<Node>& out) {
   out.reset();
+  if (o.deadline_ms < 0 || o.deadline_ms > kMaxDeadlineMs) {
+    return "--deadline-ms " + std::to_string(o.deadline_ms) + " is outside [0, " +
+           std::to_string(kMaxDeadlineMs) + "]";
+  }
+  if (o.realtime) {
+    const int lo = sched_get_priority_min(SCHED_FIFO);
+    const int hi = sched_get_priority_max(SCHED_FIFO);
+    if (o.priority - 1 < lo || o.priority + 1 > hi) {
+      return "--priority " + std::to_string(o.priority) + " with --realtime must lie in [" +
+             std::to_string(lo + 1) + ", " + std::to_string(hi - 1) +
+             "] (the reader runs at priority + 1, the writer at priority - 1)";
+    }
+  }
   std::unique_ptr<Node> n(new Node());
   n->options_ = o;
   n->intensity_ = {.scale = o.intensity_scale,
@@ -104,11 +124,14 @@ std::string Node::create(const NodeOptions& o, std::unique_ptr<Node>& out) {
   Dds& d = *n->dds_;
 
   model::FrozenDetector model;
-  if (const weights::Error e = model::load_frozen_detector(o.weights, model); !e.ok()) {
+  weights::LoadOptions load;
+  load.use_mmap = o.weights_mmap && !o.lock_memory;
+  if (const weights::Error e = model::load_frozen_detector(o.weights, model, load); !e.ok()) {
     return "cannot load weights: " + e.message();
   }
   runtime::PipelineConfig pc;
   pc.max_points = o.max_points;
+  pc.max_arena_bytes = o.max_arena_bytes;
   pc.deadline_ns = o.deadline_ms * 1'000'000;
   pc.output = {.min_score = o.min_score,
                .duplicate_distance = o.duplicate_distance,
@@ -188,6 +211,12 @@ std::string Node::create(const NodeOptions& o, std::unique_ptr<Node>& out) {
 
 void Node::ingest(std::int64_t taken_ns) noexcept {
   const dds::PointCloud2Msg& msg = dds_->cloud.get();
+  const std::int64_t stamp = dds::to_ns(msg.header.stamp);
+  if (options_.deadline_ms > 0 && stamp > 0 &&
+      system_now_ns() - stamp > options_.deadline_ms * 1'000'000) {
+    counters_->clouds_stale_stamp.add();
+    return;
+  }
   dds::CloudLayout layout;
   const dds::CloudFault fault =
       dds::parse_layout(msg, options_.max_cloud_points, layout, intensity_);
@@ -218,15 +247,14 @@ void Node::ingest(std::int64_t taken_ns) noexcept {
   if (layout.intensity_type == 0) {
     counters_->clouds_intensity_filled.add();
   }
-  const std::uint64_t id = ++next_id_;
-  (*stamps_)[id % stamps_->size()].store(dds::to_ns(msg.header.stamp), std::memory_order_relaxed);
-  slot.header().id = id;
+  slot.header().id = ++next_id_;
+  slot.header().sensor_stamp_ns = stamp;
   slot.header().stamp_ns = taken_ns;
   (void)pipeline_->submit_frame(slot);
 }
 
 void Node::reader_loop() noexcept {
-  (void)setup_this_thread("reader", options_.reader_cpu, options_.realtime, options_.priority);
+  (void)setup_this_thread("reader", options_.reader_cpu, options_.realtime, options_.priority + 1);
   dds_sample_info_t info{};
   while (!stop_threads_.load(std::memory_order_relaxed)) {
     if (!dds_->reader.wait(kReaderWaitNs)) {
@@ -246,19 +274,17 @@ void Node::reader_loop() noexcept {
 }
 
 void Node::writer_loop() noexcept {
-  (void)setup_this_thread("writer", options_.writer_cpu, options_.realtime, options_.priority);
+  (void)setup_this_thread("writer", options_.writer_cpu, options_.realtime, options_.priority - 1);
   dds::DetectedObjectsMsg& msg = dds_->objects.get();
   while (true) {
     runtime::DetectionSlot slot;
-    if (pipeline_->take_detections(slot) != runtime::Status::ok) {
-      if (stop_threads_.load(std::memory_order_relaxed)) {
+    if (pipeline_->wait_detections(slot, kWriterWaitNs) != runtime::Status::ok) {
+      if (stop_threads_.load(std::memory_order_acquire)) {
         break;
       }
-      std::this_thread::sleep_for(kWriterIdle);
       continue;
     }
-    const std::uint64_t id = slot.header().id;
-    const std::int64_t stamp = (*stamps_)[id % stamps_->size()].load(std::memory_order_relaxed);
+    const std::int64_t stamp = slot.header().sensor_stamp_ns;
     const std::size_t n =
         dds::fill_detected_objects(slot.items(), stamp, options_.frame_id.c_str(), msg,
                                    pipeline_->model_config().backbone.direction_bins == 2);
@@ -268,6 +294,9 @@ void Node::writer_loop() noexcept {
       counters_->published.add();
       counters_->objects_published.add(n);
       counters_->take_to_publish.record_span(taken_ns, runtime::steady_now_ns());
+      if (stamp > 0) {
+        counters_->stamp_to_publish.record_span(stamp, system_now_ns());
+      }
     } else {
       counters_->publish_failed.add();
     }
@@ -283,6 +312,7 @@ NodeCounts Node::counts() const noexcept {
     c.clouds_rejected += c.rejected_by[i];
   }
   c.clouds_no_slot = counters_->clouds_no_slot.value();
+  c.clouds_stale_stamp = counters_->clouds_stale_stamp.value();
   c.points_non_finite = counters_->points_non_finite.value();
   c.points_out_of_grid = counters_->points_out_of_grid.value();
   c.points_over_capacity = counters_->points_over_capacity.value();
@@ -292,6 +322,7 @@ NodeCounts Node::counts() const noexcept {
   c.publish_failed = counters_->publish_failed.value();
   c.objects_published = counters_->objects_published.value();
   c.take_to_publish = counters_->take_to_publish.summarize();
+  c.stamp_to_publish = counters_->stamp_to_publish.summarize();
   return c;
 }
 
@@ -327,7 +358,8 @@ int Node::run(const std::atomic<bool>& stop, double duration_s) {
     writer = std::thread([this] { writer_loop(); });
   } catch (const std::system_error& e) {
     std::fprintf(stderr, "mixsup-node: cannot start a thread: %s\n", e.what());
-    stop_threads_.store(true);
+    stop_threads_.store(true, std::memory_order_release);
+    pipeline_->wake_detection_waiter();
     if (reader.joinable()) {
       reader.join();
     }
@@ -345,7 +377,12 @@ int Node::run(const std::atomic<bool>& stop, double duration_s) {
   NodeCounts before = counts();
   const auto period = std::chrono::duration<double>(options_.status_period_s);
   while (!stop.load()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    // Until the next status line, but at most 100 ms: how soon a stop request is seen. Each
+    // wake-up of an idle node costs a context switch; this loop adds 10 a second.
+    const auto until_status =
+        std::chrono::duration_cast<Clock::duration>(period) - (Clock::now() - last);
+    std::this_thread::sleep_for(std::clamp<Clock::duration>(
+        until_status, std::chrono::milliseconds(1), std::chrono::milliseconds(100)));
     const Clock::time_point t = Clock::now();
     if (duration_s > 0.0 && std::chrono::duration<double>(t - start).count() >= duration_s) {
       break;
@@ -364,7 +401,8 @@ int Node::run(const std::atomic<bool>& stop, double duration_s) {
   }
   // The worker first, so the writer publishes every detection set the worker made.
   pipeline_->stop();
-  stop_threads_.store(true);
+  stop_threads_.store(true, std::memory_order_release);
+  pipeline_->wake_detection_waiter();
   reader.join();
   writer.join();
   if (dds_->worker && !dds_->worker->ok) {

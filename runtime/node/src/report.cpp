@@ -23,8 +23,8 @@ double rate(std::uint64_t now, std::uint64_t before, double seconds) {
 }  // namespace
 
 std::uint64_t frames_dropped(const NodeCounts& c) noexcept {
-  return c.pipeline.base.frames.dropped() + c.clouds_no_slot + c.pipeline.frames_network_failed +
-         c.publish_failed;
+  return c.pipeline.base.frames.dropped() + c.clouds_no_slot + c.clouds_stale_stamp +
+         c.pipeline.frames_network_failed + c.publish_failed;
 }
 
 std::string drops_text(const NodeCounts& c) {
@@ -47,6 +47,7 @@ std::string drops_text(const NodeCounts& c) {
   add("superseded", f.dropped_superseded);
   add("queue_full", f.dropped_queue_full);
   add("stale", f.dropped_stale);
+  add("stale_stamp", c.clouds_stale_stamp);
   add("no_slot", f.dropped_no_slot + c.clouds_no_slot);
   add("network_failed", c.pipeline.frames_network_failed);
   add("publish_failed", c.publish_failed);
@@ -78,6 +79,7 @@ std::string Node::report(const NodeCounts& c) {
       "frame slot's room\n"
       "node: intensity: %llu points clamped to [0, 1], %llu clouds without it (filled)\n"
       "node: take -> publish p50 %.2f ms, p90 %.2f ms, p99 %.2f ms, max %.2f ms (%llu sets)\n"
+      "node: header.stamp -> publish p50 %.2f ms, p99 %.2f ms (%llu sets; the sender's clock)\n"
       "node: drops by reason: %s\n",
       static_cast<unsigned long long>(c.clouds_taken),
       static_cast<unsigned long long>(c.clouds_rejected),
@@ -91,7 +93,9 @@ std::string Node::report(const NodeCounts& c) {
       static_cast<unsigned long long>(c.points_intensity_clamped),
       static_cast<unsigned long long>(c.clouds_intensity_filled), ms(c.take_to_publish.p50_ns),
       ms(c.take_to_publish.p90_ns), ms(c.take_to_publish.p99_ns), ms(c.take_to_publish.max_ns),
-      static_cast<unsigned long long>(c.take_to_publish.count), drops_text(c).c_str());
+      static_cast<unsigned long long>(c.take_to_publish.count), ms(c.stamp_to_publish.p50_ns),
+      ms(c.stamp_to_publish.p99_ns), static_cast<unsigned long long>(c.stamp_to_publish.count),
+      drops_text(c).c_str());
   out += buf;
   // One machine-readable line for scripts and tests.
   std::snprintf(buf, sizeof buf,

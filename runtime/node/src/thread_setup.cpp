@@ -8,6 +8,10 @@
 namespace mixsup::node {
 
 bool setup_this_thread(const char* name, int cpu, bool realtime, int priority) noexcept {
+  // Named, so top -H, perf and /proc/<pid>/task/*/comm tell the node's threads apart.
+  char thread_name[16];
+  std::snprintf(thread_name, sizeof thread_name, "mixsup-%s", name);
+  (void)pthread_setname_np(pthread_self(), thread_name);
   bool ok = true;
   if (cpu >= 0) {
     cpu_set_t set;

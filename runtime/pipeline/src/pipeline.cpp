@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <pthread.h>
 #include <utility>
 
 namespace mixsup::runtime {
@@ -169,6 +170,12 @@ StartError Pipeline::build(const detectors::Config& model_config, nn::Graph grap
   if (s != Status::ok) {
     return fail(s, what_failed("memory plan", s));
   }
+  if (config.max_arena_bytes > 0 && plan.total_bytes() > config.max_arena_bytes) {
+    return fail(Status::invalid_argument,
+                "the arena would need " + std::to_string(plan.total_bytes()) +
+                    " bytes, over max_arena_bytes " + std::to_string(config.max_arena_bytes) +
+                    " (fewer max_points or a smaller model fit)");
+  }
   if (s = arena_.allocate(plan, {.lock_memory = config.lock_memory}); s != Status::ok) {
     return fail(s, what_failed("arena of " + std::to_string(plan.total_bytes()) + " bytes", s));
   }
@@ -248,6 +255,21 @@ Status Pipeline::take_detections(DetectionSlot& slot) noexcept {
   return detections_.take(steady_now_ns(), slot);
 }
 
+Status Pipeline::wait_detections(DetectionSlot& slot, std::int64_t timeout_ns) noexcept {
+  const std::uint32_t seen = detections_.ready_sequence();
+  if (const Status s = detections_.take(steady_now_ns(), slot); s != Status::empty) {
+    return s;
+  }
+  if (!detections_.wait_ready(seen, timeout_ns)) {
+    return Status::empty;
+  }
+  return detections_.take(steady_now_ns(), slot);
+}
+
+void Pipeline::wake_detection_waiter() noexcept {
+  detections_.wake_consumer();
+}
+
 Status Pipeline::release_detections(DetectionSlot& slot) noexcept {
   return detections_.release(slot);
 }
@@ -270,6 +292,7 @@ Status Pipeline::run_frame(FrameSlot& frame) noexcept {
   const std::int64_t t0 = steady_now_ns();
   const std::uint64_t id = frame.header().id;
   const std::int64_t stamp = frame.header().stamp_ns;
+  const std::int64_t sensor_stamp = frame.header().sensor_stamp_ns;
   st.stage(Stage::queue_wait).record_span(frame.header().submit_ns, t0);
 
   const detectors::PillarStats ps = inf.preprocess(frame.items(), buffers_);
@@ -318,6 +341,7 @@ Status Pipeline::run_frame(FrameSlot& frame) noexcept {
     out.append(std::span<const Detection>(buffers_.detections.data(), kept));
     out.header().id = id;
     out.header().stamp_ns = stamp;
+    out.header().sensor_stamp_ns = sensor_stamp;
     ex.detections_out.add(out.header().count);
     (void)detections_.submit(out, steady_now_ns());
   }
@@ -327,26 +351,22 @@ Status Pipeline::run_frame(FrameSlot& frame) noexcept {
 }
 
 void Pipeline::worker_loop() noexcept {
+  // Named, so top -H, perf and /proc/<pid>/task/*/comm show it (an observer may rename it).
+  (void)pthread_setname_np(pthread_self(), "mixsup-worker");
   if (config_.observer != nullptr) {
     config_.observer->on_start();
   }
-  std::uint32_t idle = 0;
   while (!stop_.load(std::memory_order_acquire)) {
+    // The sequence is read before looking, so a frame submitted after the look wakes the wait.
+    const std::uint32_t seen = frames_.ready_sequence();
     FrameSlot frame;
     if (frames_.take(steady_now_ns(), frame) != Status::ok) {
-      // Spin briefly (a frame may be just behind), then yield, then sleep: nanosleep takes no
-      // lock and allocates nothing, and bounds the idle worker's CPU use.
-      if (++idle < 64) {
-        continue;
-      }
-      if (idle < 128 || config_.idle_sleep_ns <= 0) {
-        std::this_thread::yield();
-      } else {
-        std::this_thread::sleep_for(std::chrono::nanoseconds(config_.idle_sleep_ns));
-      }
+      (void)frames_.wait_ready(seen, config_.idle_wait_ns);
       continue;
     }
-    idle = 0;
+    if (config_.observer != nullptr) {
+      config_.observer->before_frame();
+    }
     (void)run_frame(frame);
     if (config_.observer != nullptr) {
       config_.observer->after_frame(stats_->frames_processed.value());
@@ -377,6 +397,7 @@ void Pipeline::stop() noexcept {
     return;
   }
   stop_.store(true, std::memory_order_release);
+  frames_.wake_consumer();
   worker_.join();
   worker_active_.store(false, std::memory_order_release);
 }
@@ -386,6 +407,8 @@ PipelineCounts Pipeline::counts() const noexcept {
   c.base = snapshot(*stats_);
   const Extra& ex = *extra_;
   c.points_in = ex.points_in.value();
+  c.worker_sleeps = frames_.doorbell().sleeps();
+  c.host_wait_sleeps = detections_.doorbell().sleeps();
   c.points_kept = ex.points_kept.value();
   c.points_over_point_capacity = ex.points_over_point_capacity.value();
   c.points_over_pillar_capacity = ex.points_over_pillar_capacity.value();

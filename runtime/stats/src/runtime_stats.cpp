@@ -14,6 +14,7 @@ QueueCounts read(const QueueCounters& c) noexcept {
   v.dropped_stale = c.dropped_stale.value();
   v.dropped_no_slot = c.dropped_no_slot.value();
   v.items_truncated = c.items_truncated.value();
+  v.recycle_failed = c.recycle_failed.value();
   return v;
 }
 
@@ -73,6 +74,10 @@ void append_queue(std::string& out, const char* what, const QueueCounts& q) {
          static_cast<unsigned long long>(q.dropped_stale),
          static_cast<unsigned long long>(q.dropped_no_slot),
          static_cast<unsigned long long>(q.items_truncated));
+  if (q.recycle_failed != 0) {
+    append(out, "%-10s SLOTS LOST: %llu failed recycles (a broken pool)\n", what,
+           static_cast<unsigned long long>(q.recycle_failed));
+  }
 }
 
 double ms(std::uint64_t ns) {

@@ -2,8 +2,12 @@
 // no mutex. The counting scopes open and close on the worker thread through WorkerObserver;
 // the host thread (submitting frames, taking detections) is counted too. Positive control: an
 // observer that allocates and locks inside the counted window is caught by the same harness.
+// Paced: the host sends a frame only after the last one's detections came back (blocking in
+// wait_detections), so the worker blocks between frames; its futex sleeps then happen only
+// between frames, never inside one, and the blocking hand-off still takes no heap or mutex.
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
@@ -37,10 +41,21 @@ class CountingObserver : public WorkerObserver {
  public:
   explicit CountingObserver(bool sabotage) : sabotage_(sabotage) {}
 
+  void before_frame() noexcept override {
+    if (pipeline != nullptr) {
+      sleeps_at_frame_start_ = pipeline->worker_sleeps();
+    }
+  }
+
   void after_frame(std::uint64_t processed) noexcept override {
+    if (pipeline != nullptr && counting_) {
+      sleeps_inside_frames += pipeline->worker_sleeps() - sleeps_at_frame_start_;
+    }
     if (processed == kWarmup) {
       heap_.emplace();
       locks_.emplace();
+      counting_ = true;
+      sleeps_at_window_start = pipeline != nullptr ? pipeline->worker_sleeps() : 0;
       return;
     }
     if (processed <= kWarmup || processed > kWarmup + kCounted) {
@@ -55,6 +70,9 @@ class CountingObserver : public WorkerObserver {
       allocations = heap_->counts().allocations;
       frees = heap_->counts().frees;
       mutex_locks = locks_->locks();
+      counting_ = false;
+      sleeps_in_window =
+          (pipeline != nullptr ? pipeline->worker_sleeps() : 0) - sleeps_at_window_start;
       heap_.reset();
       locks_.reset();
       done.store(true, std::memory_order_release);
@@ -64,10 +82,16 @@ class CountingObserver : public WorkerObserver {
   std::uint64_t allocations = 0;
   std::uint64_t frees = 0;
   std::uint64_t mutex_locks = 0;
+  std::uint64_t sleeps_inside_frames = 0;  // worker futex sleeps between before and after
+  std::uint64_t sleeps_at_window_start = 0;
+  std::uint64_t sleeps_in_window = 0;
   std::atomic<bool> done{false};
+  const Pipeline* pipeline = nullptr;  // set once created, before start()
 
  private:
   bool sabotage_;
+  bool counting_ = false;
+  std::uint64_t sleeps_at_frame_start_ = 0;
   std::mutex mutex_;
   std::optional<CountHeapCalls> heap_;
   std::optional<CountMutexLocks> locks_;
@@ -76,10 +100,11 @@ class CountingObserver : public WorkerObserver {
 struct Result {
   std::uint64_t worker_allocations = 0, worker_frees = 0, worker_locks = 0;
   std::uint64_t host_allocations = 0, host_frees = 0, host_locks = 0;
+  std::uint64_t sleeps_inside_frames = 0, sleeps_in_window = 0;
   PipelineCounts counts;
 };
 
-Result run(bool sabotage) {
+Result run(bool sabotage, bool paced = false) {
   const detectors::Config config = testing::tiny_config();
   const std::filesystem::path path = testing::write_random_weights(config, "hot-path", 5);
   model::FrozenDetector model;
@@ -107,12 +132,34 @@ Result run(bool sabotage) {
       }
     }
   }
+  observer.pipeline = p.get();
   EXPECT_TRUE(p->start().ok());
   Result r;
   // Keeps one frame waiting whenever the worker is busy, so the worker never idles (on a
   // loaded 2-core host an idle worker's wake-ups dominate the run time); every 4th frame is
   // sent regardless, so latest-wins replaces waiting frames inside the counted window too.
-  auto host = [&](std::uint64_t until) {
+  auto paced_host = [&](std::uint64_t until) {
+    std::uint64_t id = p->stats().frames.submitted.value();
+    while (!observer.done.load(std::memory_order_acquire) &&
+           p->stats().frames_processed.value() < until) {
+      // A pause, as between sensor frames: without it the host, woken by the detections, can
+      // pre-empt the worker and submit the next frame before the worker looks for one.
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+      (void)p->submit_points(frames[id % frames.size()], id);
+      ++id;
+      DetectionSlot slot;
+      for (int tries = 0; tries < 100; ++tries) {  // a frame fails only if rejected whole
+        if (p->wait_detections(slot, 10'000'000) == Status::ok) {
+          (void)p->release_detections(slot);
+          break;
+        }
+        if (p->stats().frames_processed.value() >= id) {
+          break;
+        }
+      }
+    }
+  };
+  auto fast_host = [&](std::uint64_t until) {
     std::uint64_t id = p->stats().frames.submitted.value();
     const QueueCounters& q = p->stats().frames;
     while (!observer.done.load(std::memory_order_acquire) &&
@@ -131,6 +178,7 @@ Result run(bool sabotage) {
       }
     }
   };
+  auto host = [&](std::uint64_t until) { paced ? paced_host(until) : fast_host(until); };
   host(kWarmup);
   {
     CountHeapCalls heap;
@@ -145,6 +193,8 @@ Result run(bool sabotage) {
   r.worker_allocations = observer.allocations;
   r.worker_frees = observer.frees;
   r.worker_locks = observer.mutex_locks;
+  r.sleeps_inside_frames = observer.sleeps_inside_frames;
+  r.sleeps_in_window = observer.sleeps_in_window;
   r.counts = p->counts();
   return r;
 }
@@ -190,6 +240,28 @@ TEST(PipelineHotPathTest, ThousandFramesOnTheWorkerTakeNoHeapAndNoMutex) {
   EXPECT_GT(c.detections_duplicate, 0U);  // the output step's suppression and cap ran
   EXPECT_GT(c.frames_capped, 0U);
   std::printf("%s", format(c).c_str());
+}
+
+TEST(PipelineHotPathTest, PacedFramesBlockBetweenFramesWithoutHeapOrMutex) {
+  MIXSUP_REQUIRE_THREADS();
+  const Result r = run(false, true);
+  if (mixsup::testing::counting_available()) {
+    EXPECT_EQ(r.worker_allocations, 0U);
+    EXPECT_EQ(r.host_allocations, 0U);
+  }
+  if (mixsup::testing::mutex_counting_available()) {
+    EXPECT_EQ(r.worker_locks, 0U);
+    EXPECT_EQ(r.host_locks, 0U);
+  }
+  // The worker did block (the futex path ran in the window), never inside a frame.
+  EXPECT_GE(r.sleeps_in_window, kCounted / 10);
+  EXPECT_EQ(r.sleeps_inside_frames, 0U);
+  EXPECT_GE(r.counts.base.frames_processed, kWarmup + kCounted);
+  EXPECT_GT(r.counts.host_wait_sleeps, 0U);  // and so did the host's wait_detections
+  std::printf("worker sleeps in the %llu counted frames: %llu; host waits slept %llu times\n",
+              static_cast<unsigned long long>(kCounted),
+              static_cast<unsigned long long>(r.sleeps_in_window),
+              static_cast<unsigned long long>(r.counts.host_wait_sleeps));
 }
 
 }  // namespace

@@ -22,7 +22,6 @@
 // being worked on (one more with newest_only on a deep queue: see validate()).
 
 #include <bit>
-#include <cassert>
 #include <cstddef>
 #include <cstdint>
 #include <numeric>
@@ -32,6 +31,7 @@
 #include <type_traits>
 
 #include "mixsup/runtime/arena.hpp"
+#include "mixsup/runtime/doorbell.hpp"
 #include "mixsup/runtime/latest_queue.hpp"
 #include "mixsup/runtime/memory_plan.hpp"
 #include "mixsup/runtime/runtime_stats.hpp"
@@ -43,11 +43,13 @@ namespace mixsup::runtime {
 // One line per slot header, so the producer filling one slot and the consumer reading another
 // never share a cache line.
 struct alignas(kCacheLine) SlotHeader {
-  std::uint64_t id = 0;         // frame id; a detection slot carries its frame's id
-  std::int64_t stamp_ns = 0;    // acquisition time (steady clock); the deadline counts from it
-  std::int64_t submit_ns = 0;   // set by submit(): queue_wait starts here
-  std::uint32_t count = 0;      // items held
-  std::uint32_t truncated = 0;  // items offered beyond capacity (cut off)
+  std::uint64_t id = 0;              // frame id; a detection slot carries its frame's id
+  std::int64_t stamp_ns = 0;         // acquisition time (steady clock); the deadline counts from it
+  std::int64_t sensor_stamp_ns = 0;  // the sensor's own stamp (e.g. a cloud's header.stamp,
+                                     // system clock), carried unchanged to its detections
+  std::int64_t submit_ns = 0;        // set by submit(): queue_wait starts here
+  std::uint32_t count = 0;           // items held
+  std::uint32_t truncated = 0;       // items offered beyond capacity (cut off)
 };
 
 struct SlotPoolConfig {
@@ -75,12 +77,24 @@ struct SlotPoolConfig {
 template <typename Item>
 class SlotPool;
 
-// A held slot: a view of its header and item storage. Copyable (a handle, not an owner);
-// submit / abandon / release reset the handle passed to them.
+// A held slot: a view of its header and item storage. Move-only, so exactly one handle names a
+// held slot: a stale copy cannot release or submit it a second time (after it went round the
+// pool and was handed out again). submit / abandon / release reset the handle passed to them;
+// a moved-from handle is empty.
 template <typename Item>
 class SlotRef {
  public:
   SlotRef() = default;
+  SlotRef(const SlotRef&) = delete;
+  SlotRef& operator=(const SlotRef&) = delete;
+  SlotRef(SlotRef&& other) noexcept { take_from(other); }
+  SlotRef& operator=(SlotRef&& other) noexcept {
+    if (this != &other) {
+      take_from(other);
+    }
+    return *this;
+  }
+  ~SlotRef() = default;
 
   [[nodiscard]] bool valid() const noexcept { return header_ != nullptr; }
   [[nodiscard]] std::uint32_t index() const noexcept { return index_; }
@@ -122,6 +136,17 @@ class SlotRef {
   friend class SlotPool<Item>;
   SlotRef(std::uint32_t index, SlotHeader* header, Item* items, std::uint32_t capacity) noexcept
       : header_(header), items_(items), index_(index), capacity_(capacity) {}
+
+  void take_from(SlotRef& other) noexcept {
+    header_ = other.header_;
+    items_ = other.items_;
+    index_ = other.index_;
+    capacity_ = other.capacity_;
+    other.header_ = nullptr;
+    other.items_ = nullptr;
+    other.index_ = 0;
+    other.capacity_ = 0;
+  }
 
   void add_truncated(std::size_t n) const noexcept {
     const std::size_t sum = header_->truncated + n;
@@ -250,6 +275,7 @@ class SlotPool {
     SlotHeader& h = headers_[index];
     h.count = 0;
     h.truncated = 0;
+    h.sensor_stamp_ns = 0;
     out = ref(index);
     return Status::ok;
   }
@@ -275,6 +301,7 @@ class SlotPool {
       counters_->dropped_queue_full.add();
     }
     slot = {};
+    bell_.ring();
     return Status::ok;
   }
 
@@ -290,6 +317,16 @@ class SlotPool {
   }
 
   // ---- consumer side
+
+  // Blocking without polling (see Doorbell): read ready_sequence() before take(); when take()
+  // finds nothing, wait_ready() sleeps until a submit() or wake_consumer() moves it, or for at
+  // most timeout_ns. wake_consumer() (any thread) ends a wait, e.g. for a stop request.
+  [[nodiscard]] std::uint32_t ready_sequence() const noexcept { return bell_.sequence(); }
+  bool wait_ready(std::uint32_t seen, std::int64_t timeout_ns) noexcept {
+    return bell_.wait(seen, timeout_ns);
+  }
+  void wake_consumer() noexcept { bell_.ring(); }
+  [[nodiscard]] const Doorbell& doorbell() const noexcept { return bell_; }
 
   // The next slot to work on (the newest waiting one with newest_only, else the oldest), after
   // dropping stale ones. empty when there is none. now_ns is on the stamps' clock.
@@ -363,10 +400,13 @@ class SlotPool {
            slot.header_ == &headers_[slot.index()] && state_[slot.index()] == state;
   }
 
-  // Consumer side: the free ring holds at most `slots` indices and has room for all of them.
+  // Consumer side: the free ring holds at most `slots` indices and has room for all of them,
+  // so a failed push means the pool's state is broken; it is counted (the slot is lost to the
+  // pool), never asserted, so release builds report it too.
   void recycle(std::uint32_t index) noexcept {
-    [[maybe_unused]] const bool pushed = free_.try_push(index);
-    assert(pushed);
+    if (!free_.try_push(index)) {
+      counters_->recycle_failed.add();
+    }
   }
   void drop(std::uint32_t index, Counter& reason) noexcept {
     state_[index] = kFree;
@@ -384,6 +424,7 @@ class SlotPool {
   std::size_t stride_ = 0;
   std::uint32_t spare_count_ = 0;
   QueueCounters* counters_ = nullptr;
+  Doorbell bell_;  // rung by submit(): the consumer's wake-up
 };
 
 }  // namespace mixsup::runtime

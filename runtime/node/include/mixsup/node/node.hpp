@@ -36,7 +36,10 @@ struct NodeOptions {
   std::int32_t max_points = 0;  // per frame into the network; 0: the model's capacity
   std::uint64_t max_cloud_points = 1'000'000;  // clouds with more points are refused
   std::uint32_t max_cloud_bytes = 32u << 20;   // the reader's pre-sized sample
-  std::int64_t deadline_ms = 0;                // > 0: frames older than this when taken are dropped
+  // > 0: a cloud whose header.stamp is older than this when the reader takes it (system
+  // clock; a stamp <= 0 counts as unstamped), or a frame older than this since that take when
+  // the worker takes it, is dropped and counted. At most kMaxDeadlineMs.
+  std::int64_t deadline_ms = 0;
   // Intensity -> the model's reflectance in [0, 1] (io/dds/README.md, "Intensity"): scale 0 is
   // the datatype's default (UINT8 / 255, UINT16 / 65535, float as is); field empty: intensity,
   // else i, else reflectivity; a cloud without it is refused (refuse_missing_intensity) or
@@ -56,12 +59,23 @@ struct NodeOptions {
   int worker_cpu = -1;  // >= 0: pin the thread to that core
   int reader_cpu = -1;
   int writer_cpu = -1;
-  bool realtime = false;  // SCHED_FIFO for reader, worker and writer (priority below)
+  // SCHED_FIFO, set as each thread starts, before its loop: the reader at priority + 1, the
+  // worker at priority, the writer at priority - 1 (a new cloud pre-empts the publishing of the
+  // last one). priority - 1 and priority + 1 must be valid SCHED_FIFO priorities.
+  bool realtime = false;
   int priority = 10;
   bool lock_memory = false;  // mlockall(MCL_CURRENT | MCL_FUTURE) after start-up
+  // The weights are read into the node's memory (locked too with lock_memory), so a weights
+  // file rewritten in place while the node runs changes nothing. weights_mmap maps the file
+  // instead (shared page cache, faster start): then rewriting it in place changes the model
+  // under the node and truncating it kills it (SIGBUS); ignored with lock_memory.
+  bool weights_mmap = false;
+  std::size_t max_arena_bytes = 0;  // > 0: weights whose plan needs a larger arena are refused
   double status_period_s = 1.0;
   bool quiet = false;  // no status line (the status topic is still published)
 };
+
+inline constexpr std::int64_t kMaxDeadlineMs = 3'600'000;  // an hour: no overflow in ns
 
 // Why a cloud was refused; the first entries mirror dds::CloudFault.
 inline constexpr std::size_t kCloudFaults = 16;
@@ -72,6 +86,7 @@ struct NodeCounts {
   std::uint64_t clouds_rejected = 0;  // refused by the layout check (sum of rejected_by)
   std::array<std::uint64_t, kCloudFaults> rejected_by{};
   std::uint64_t clouds_no_slot = 0;            // no free frame slot (counted by the pool as well)
+  std::uint64_t clouds_stale_stamp = 0;        // header.stamp older than the deadline at take
   std::uint64_t points_non_finite = 0;         // skipped by the reader
   std::uint64_t points_out_of_grid = 0;        // finite, outside the model's grid: culled on copy
   std::uint64_t points_over_capacity = 0;      // in the grid, beyond the frame slot's room
@@ -80,7 +95,8 @@ struct NodeCounts {
   std::uint64_t published = 0;                 // DetectedObjects written
   std::uint64_t publish_failed = 0;            // dds_write returned an error
   std::uint64_t objects_published = 0;
-  runtime::LatencySummary take_to_publish{};  // DDS take -> dds_write returned
+  runtime::LatencySummary take_to_publish{};   // DDS take -> dds_write returned
+  runtime::LatencySummary stamp_to_publish{};  // header.stamp -> written (system clock)
 };
 
 class Node {
@@ -107,11 +123,12 @@ class Node {
  private:
   struct Dds;  // the participant, topics, reader and writers, and the pre-sized samples
   struct Counters {
-    runtime::Counter clouds_taken, clouds_no_slot, points_non_finite, points_out_of_grid,
-        points_over_capacity, points_intensity_clamped, clouds_intensity_filled, published,
-        publish_failed, objects_published;
+    runtime::Counter clouds_taken, clouds_no_slot, clouds_stale_stamp, points_non_finite,
+        points_out_of_grid, points_over_capacity, points_intensity_clamped, clouds_intensity_filled,
+        published, publish_failed, objects_published;
     std::array<runtime::Counter, kCloudFaults> rejected_by{};
     runtime::LatencyHistogram take_to_publish;
+    runtime::LatencyHistogram stamp_to_publish;
   };
   Node();
 
@@ -126,9 +143,6 @@ class Node {
   std::unique_ptr<Counters> counters_;
   dds::IntensityOptions intensity_;  // its field views options_.intensity_field
   dds::PointBox grid_;               // the model's grid: points outside are culled on copy
-  // The sensor stamp of frame id k lives at stamps_[k % size]: the reader writes it before
-  // submitting the frame, the writer reads it for the frame's detections.
-  std::unique_ptr<std::array<std::atomic<std::int64_t>, 256>> stamps_;
   std::atomic<bool> stop_threads_{false};
   std::uint64_t next_id_ = 0;
   std::int64_t last_log_ns_ = 0;

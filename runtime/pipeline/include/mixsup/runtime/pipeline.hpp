@@ -45,7 +45,7 @@ using Detection = detectors::Detection;
 using DetectionSlot = SlotRef<Detection>;
 
 // Called on the worker thread (the runtime's own, see start()): at its start (pin the core,
-// raise the priority), after every processed frame, and before it exits. Must not throw.
+// raise the priority), around every processed frame, and before it exits. Must not throw.
 class WorkerObserver {
  public:
   WorkerObserver() = default;
@@ -53,6 +53,7 @@ class WorkerObserver {
   WorkerObserver& operator=(const WorkerObserver&) = delete;
   virtual ~WorkerObserver() = default;
   virtual void on_start() noexcept {}
+  virtual void before_frame() noexcept {}
   virtual void after_frame(std::uint64_t frames_processed) noexcept {
     static_cast<void>(frames_processed);
   }
@@ -69,7 +70,10 @@ struct PipelineConfig {
   std::uint32_t detection_queue_depth = 2;  // detection sets waiting for the host
   std::uint32_t detection_slots = 4;        // >= detection_queue_depth + 2
   bool lock_memory = false;                 // mlock the arena (failure is reported, not fatal)
-  std::int64_t idle_sleep_ns = 50'000;      // the worker's sleep when no frame waits
+  std::size_t max_arena_bytes = 0;          // > 0: refuse a plan needing more, before allocating
+  // The idle worker blocks (a futex, no polling) until a frame is submitted; this bounds one
+  // wait, so it also bounds how long a stop request can go unseen if nothing wakes it.
+  std::int64_t idle_wait_ns = 100'000'000;
   // The last step of every frame on the worker (detectors::clean_detections): min score,
   // class-agnostic duplicates, non-finite boxes, the cap per frame. The defaults change nothing
   // but drop non-finite detections; max_objects 0 is the model's post_max.
@@ -100,6 +104,9 @@ struct PipelineCounts {
   std::uint64_t detections_duplicate = 0;    // another class's better detection at the place
   std::uint64_t detections_capped = 0;       // beyond output.max_objects
   std::uint64_t frames_capped = 0;           // frames that hit the cap
+  // Blocking hand-off: futex sleeps of the idle worker, and of wait_detections() callers.
+  std::uint64_t worker_sleeps = 0;
+  std::uint64_t host_wait_sleeps = 0;
 };
 
 // Frozen tensors by name (an empty span: absent); spans must outlive the pipeline.
@@ -134,6 +141,11 @@ class Pipeline {
 
   // The oldest waiting detection set (header: the frame's id and stamp, count).
   [[nodiscard]] Status take_detections(DetectionSlot& slot) noexcept;
+  // take_detections, but when none waits, blocks (no polling, nothing allocated) until one is
+  // submitted, wake_detection_waiter() is called, or timeout_ns passes: empty then.
+  [[nodiscard]] Status wait_detections(DetectionSlot& slot, std::int64_t timeout_ns) noexcept;
+  // Ends a wait_detections() early (any thread; e.g. a writer thread being stopped).
+  void wake_detection_waiter() noexcept;
   [[nodiscard]] Status release_detections(DetectionSlot& slot) noexcept;
 
   // ---- worker
@@ -149,6 +161,8 @@ class Pipeline {
 
   // ---- inspection (any thread)
   [[nodiscard]] PipelineCounts counts() const noexcept;
+  // Futex sleeps the idle worker has entered (cheap: one relaxed load).
+  [[nodiscard]] std::uint64_t worker_sleeps() const noexcept { return frames_.doorbell().sleeps(); }
   [[nodiscard]] const RuntimeStats& stats() const noexcept { return *stats_; }
   [[nodiscard]] const detectors::Config& model_config() const noexcept;
   [[nodiscard]] const PipelineConfig& config() const noexcept { return config_; }

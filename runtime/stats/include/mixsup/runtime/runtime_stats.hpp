@@ -23,6 +23,7 @@ struct QueueCounters {
   Counter dropped_stale;       // older than the deadline when dequeued
   Counter dropped_no_slot;     // the producer found no free slot (a pool sized too small)
   Counter items_truncated;     // items beyond a slot's capacity (points or detections)
+  Counter recycle_failed;      // a slot that found the free ring full (a broken pool: lost)
 };
 
 struct QueueCounts {
@@ -33,6 +34,7 @@ struct QueueCounts {
   std::uint64_t dropped_stale = 0;
   std::uint64_t dropped_no_slot = 0;
   std::uint64_t items_truncated = 0;
+  std::uint64_t recycle_failed = 0;
   [[nodiscard]] std::uint64_t dropped() const noexcept {
     return dropped_queue_full + dropped_superseded + dropped_stale + dropped_no_slot;
   }
