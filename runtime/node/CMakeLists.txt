@@ -6,6 +6,7 @@ endif()
 
 mixsup_library(mixsup_node ROOM runtime
   SOURCES
+    src/frames.cpp
     src/node.cpp
     src/report.cpp
     src/thread_setup.cpp

@@ -15,7 +15,7 @@ if(MIXSUP_SANITIZE)
   set(_sanitized 1)
 endif()
 foreach(t node_rate node_malformed node_restart node_bad_weights node_status node_layouts
-          node_weights_rewrite node_stamp_deadline)
+          node_weights_rewrite node_stamp_deadline node_frames)
   add_test(NAME Integration.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${t}.sh)
   set_tests_properties(Integration.${t} PROPERTIES
     ENVIRONMENT "MIXSUP=$<TARGET_FILE:mixsup>;NODE=$<TARGET_FILE:mixsup-node>;WEIGHTS=${_weights};CYCLONEDDS_URI=${_cyclone};WORK=${CMAKE_CURRENT_BINARY_DIR}/${t};DOMAIN=${_domain};SANITIZED=${_sanitized}"

@@ -34,5 +34,6 @@ rc=0; "$NODE" --config "$WORK/node.toml" > /dev/null 2> "$WORK/err" || rc=$?
 [ "$rc" -ne 0 ] && grep -q 'from_config.mixsupw' "$WORK/err" || fail "--config: $(cat "$WORK/err")"
 rc=0; "$NODE" > /dev/null 2>&1 || rc=$?
 [ "$rc" -ne 0 ] || fail "no --weights: exit status 0"
-"$NODE" --help | grep -q -- '--weights' || fail "--help does not list --weights"
+"$NODE" --help > "$WORK/help" || fail "--help failed"
+grep -q -- '--weights' "$WORK/help" || fail "--help does not list --weights"
 echo "PASS"

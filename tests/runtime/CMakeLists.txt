@@ -17,3 +17,4 @@ mixsup_test(runtime_hot_path_test
   LABELS runtime)
 
 add_subdirectory(pipeline)
+add_subdirectory(node)

@@ -304,6 +304,12 @@ CloudFault parse_layout(const sensor_msgs_msg_dds__PointCloud2_& msg, std::uint6
 std::size_t read_points(const sensor_msgs_msg_dds__PointCloud2_& msg, const CloudLayout& layout,
                         const PointBox& box, std::span<geometry::Point> out,
                         ReadStats& stats) noexcept {
+  return read_points(msg, layout, PointTransform{}, box, out, stats);
+}
+
+std::size_t read_points(const sensor_msgs_msg_dds__PointCloud2_& msg, const CloudLayout& layout,
+                        const PointTransform& tf, const PointBox& box,
+                        std::span<geometry::Point> out, ReadStats& stats) noexcept {
   stats = ReadStats{};
   // parse_layout proved height * row_step <= data._length (< 2^32), so every offset below
   // fits size_t and stays inside the data.
@@ -314,12 +320,20 @@ std::size_t read_points(const sensor_msgs_msg_dds__PointCloud2_& msg, const Clou
     const std::uint8_t* row_start = data + std::size_t{row} * layout.row_step;
     for (std::uint32_t col = 0; col < layout.width; ++col) {
       const std::uint8_t* p = row_start + std::size_t{col} * layout.point_step;
-      const float x = load<float>(p + layout.x_offset, layout.swap);
-      const float y = load<float>(p + layout.y_offset, layout.swap);
-      const float z = load<float>(p + layout.z_offset, layout.swap);
+      float x = load<float>(p + layout.x_offset, layout.swap);
+      float y = load<float>(p + layout.y_offset, layout.swap);
+      float z = load<float>(p + layout.z_offset, layout.swap);
       if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) {
         ++stats.non_finite;
         continue;
+      }
+      if (!tf.identity) {
+        const float sx = x;
+        const float sy = y;
+        const float sz = z;
+        x = tf.r[0] * sx + tf.r[1] * sy + tf.r[2] * sz + tf.t[0];
+        y = tf.r[3] * sx + tf.r[4] * sy + tf.r[5] * sz + tf.t[1];
+        z = tf.r[6] * sx + tf.r[7] * sy + tf.r[8] * sz + tf.t[2];
       }
       ++stats.finite;
       if (!(x >= box.x_min && x < box.x_max && y >= box.y_min && y < box.y_max && z >= box.z_min &&

@@ -103,6 +103,9 @@ void read(const json& j, MissingSizePrior missing_prior, detectors::Config& c) {
   g.get("z_max", c.grid.z_max);
   g.get("pillar", c.grid.pillar);
   g.finish();
+  Fields sensor(sub("sensor"), "sensor");
+  sensor.get("mount_height", c.sensor.mount_height);
+  sensor.finish();
   Fields k(sub("capacity"), "capacity");
   k.get("max_points", c.capacity.max_points);
   k.get("max_pillars", c.capacity.max_pillars);
@@ -186,6 +189,10 @@ std::string config_to_json(const detectors::Config& c) {
   // Written only when on, so the configs of models without it keep their bytes.
   if (c.backbone.direction_bins != 0) {
     j["backbone"]["direction_bins"] = c.backbone.direction_bins;
+  }
+  // Likewise only when not KITTI's 1.73 m, which a config without it means.
+  if (c.sensor.mount_height != detectors::SensorFrame{}.mount_height) {
+    j["sensor"]["mount_height"] = c.sensor.mount_height;
   }
   return j.dump(2);
 }

@@ -41,6 +41,10 @@ std::string_view validate(const Config& config) noexcept {
   if (!(g.pillar > 0.0F)) {
     return "grid: pillar must be > 0";
   }
+  if (!std::isfinite(config.sensor.mount_height) || config.sensor.mount_height < 0.0F ||
+      config.sensor.mount_height > 10.0F) {
+    return "sensor: mount_height must lie in [0, 10] m";
+  }
   if (!(g.x_max > g.x_min) || !(g.y_max > g.y_min) || !(g.z_max > g.z_min)) {
     return "grid: each max must exceed its min";
   }

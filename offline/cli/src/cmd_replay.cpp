@@ -36,7 +36,8 @@ namespace {
 struct ReplayArgs {
   std::string data;
   std::string topic = "/sensing/lidar/pointcloud";
-  std::string frame_id = "base_link";
+  std::string frame_id = "velodyne";
+  float translate_z = 0.0F;
   std::uint32_t domain = 0;
   double rate = 10.0;
   bool loop = false;
@@ -234,6 +235,11 @@ void run_replay(const ReplayArgs& a) {
     clouds.push_back(
         kitti::read_velodyne(std::filesystem::path(a.data) / "velodyne" / (id + ".bin")));
     max_points = std::max(max_points, clouds.back().size());
+    if (a.translate_z != 0.0F) {
+      for (geometry::Point& p : clouds.back()) {
+        p.z += a.translate_z;
+      }
+    }
   }
   std::ofstream manifest;
   if (!a.manifest.empty()) {
@@ -356,7 +362,13 @@ void add_replay(CLI::App& app) {
   cmd->add_option("--data", a->data, "Data set folder (KITTI layout: velodyne/*.bin)")->required();
   cmd->add_option("--topic", a->topic, "ROS 2 topic (on the wire: rt/<topic>)")
       ->capture_default_str();
-  cmd->add_option("--frame-id", a->frame_id, "header.frame_id of the clouds")
+  cmd->add_option("--translate-z", a->translate_z,
+                  "Add this to every point's z (metres): e.g. 1.73 puts a KITTI-frame cloud in a "
+                  "vehicle frame with the ground at z = 0 (publish it with --frame-id base_link)")
+      ->capture_default_str();
+  cmd->add_option("--frame-id", a->frame_id,
+                  "header.frame_id of the clouds (velodyne: KITTI's sensor frame, in which the "
+                  "data sets are)")
       ->capture_default_str();
   cmd->add_option("--domain", a->domain, "DDS domain id")->capture_default_str();
   cmd->add_option("--rate", a->rate, "Clouds per second")->capture_default_str();

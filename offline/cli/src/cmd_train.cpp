@@ -34,6 +34,7 @@ struct TrainArgs {
   bool no_copy_paste = false;
   std::int64_t stop_after = 0;
   bool direction = false;
+  float mount_height = 0.0F;
 };
 
 std::string clock_text(double s) {
@@ -50,6 +51,9 @@ void run_train(TrainArgs& a) {
   }
   if (a.direction) {
     o.model.backbone.direction_bins = 2;
+  }
+  if (a.mount_height > 0.0F) {
+    o.model.sensor.mount_height = a.mount_height;
   }
   o.out_dir = a.out;
   o.augmentation = !a.no_augment;
@@ -136,6 +140,11 @@ void add_train(CLI::App& app) {
   cmd->add_flag("--direction", a->direction,
                 "Add a direction output (a 2-bin classifier of the heading's half turn, learnt "
                 "from box labels; the model config's backbone.direction_bins = 2)");
+  cmd->add_option("--mount-height", a->mount_height,
+                  "The training data's sensor height above the road in metres, recorded in the "
+                  "weights (sensor.mount_height; the node places vehicle-frame clouds with it; "
+                  "0: the model config's, KITTI's 1.73 by default)")
+      ->check(CLI::Range(0.0F, 10.0F));
   cmd->add_option("--direction-weight", o.loss.direction_weight,
                   "Weight of the direction cross-entropy (models with a direction output)")
       ->capture_default_str();

@@ -44,7 +44,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--status-topic", o.status_topic, "ROS 2 topic of the node's status")
       ->capture_default_str();
-  app.add_option("--frame-id", o.frame_id, "frame_id of the published objects")
+  app.add_option("--frame-id", o.frame_id,
+                 "The vehicle frame: the published objects' frame_id, and a frame clouds may "
+                 "come in (ground at z = 0)")
       ->capture_default_str();
   app.add_option("--domain", o.domain, "DDS domain id")->capture_default_str();
   app.add_option("--max-points", o.max_points,
@@ -60,6 +62,16 @@ int main(int argc, char** argv) {
                  "Size of the pre-allocated input sample (larger clouds still arrive, Cyclone "
                  "then grows the buffer once)")
       ->capture_default_str();
+  app.add_option("--sensor-mount", o.sensor_mounts,
+                 "A frame clouds may come in: \"FRAME X Y Z ROLL PITCH YAW\", the sensor "
+                 "frame's pose in the vehicle frame (--frame-id) in metres and radians (ROS: "
+                 "R = Rz(yaw) Ry(pitch) Rx(roll)); repeat for more sensors. Clouds in another "
+                 "frame than these and --frame-id are refused and counted")
+      ->capture_default_str();
+  app.add_option("--output-frame", o.output_frame,
+                 "frame_id of the published objects: empty for the vehicle frame (--frame-id), "
+                 "or a --sensor-mount frame, the boxes moved into it (velodyne: the frame of "
+                 "KITTI labels)");
   app.add_option("--deadline-ms", o.deadline_ms,
                  "Clouds whose header.stamp is older than this when taken (system clock), and "
                  "frames older than this since their take when the worker takes them, are "

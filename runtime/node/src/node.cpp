@@ -147,6 +147,35 @@ std::string Node::create(const NodeOptions& o, std::unique_ptr<Node>& out) {
     return o.weights + ": " + e.message;
   }
 
+  // Frames: the vehicle frame (z - mount height) and every sensor mount, composed once.
+  const double model_height = n->pipeline_->model_config().sensor.mount_height;
+  n->output_frame_ = o.output_frame.empty() ? o.frame_id : o.output_frame;
+  bool output_known = n->output_frame_ == o.frame_id;
+  n->to_output_ = model_to_frame(nullptr, model_height);
+  if (std::string e = n->frames_.add(o.frame_id, sensor_to_model(SensorMount{}, model_height));
+      !e.empty()) {
+    return "--frame-id: " + e;
+  }
+  for (const std::string& text : o.sensor_mounts) {
+    SensorMount mount;
+    if (std::string e = parse_mount(text, mount); !e.empty()) {
+      return "--sensor-mount: " + e;
+    }
+    if (std::string e = n->frames_.add(mount.frame_id, sensor_to_model(mount, model_height));
+        !e.empty()) {
+      return "--sensor-mount: " + e +
+             (mount.frame_id == o.frame_id ? " (it is the vehicle frame)" : "");
+    }
+    if (mount.frame_id == n->output_frame_) {
+      n->to_output_ = model_to_frame(&mount, model_height);
+      output_known = true;
+    }
+  }
+  if (!output_known) {
+    return "--output-frame " + o.output_frame + ": neither the vehicle frame (" + o.frame_id +
+           ") nor a --sensor-mount frame";
+  }
+
   const detectors::PillarGrid& g = n->pipeline_->model_config().grid;
   n->grid_ = {.x_min = g.x_min,
               .x_max = g.x_max,
@@ -230,6 +259,19 @@ void Node::ingest(std::int64_t taken_ns) noexcept {
     }
     return;
   }
+  const dds::PointTransform* to_model = frames_.find(msg.header.frame_id);
+  if (to_model == nullptr) {
+    counters_->clouds_unknown_frame.add();
+    if (taken_ns - last_frame_log_ns_ >= kLogEveryNs) {
+      last_frame_log_ns_ = taken_ns;
+      std::fprintf(stderr,
+                   "mixsup-node: refused a cloud on %s: frame_id \"%.63s\" has no sensor mount "
+                   "(--sensor-mount; more are counted, not logged)\n",
+                   options_.input_topic.c_str(),
+                   msg.header.frame_id != nullptr ? msg.header.frame_id : "");
+    }
+    return;
+  }
   runtime::FrameSlot slot;
   if (pipeline_->acquire_frame(slot) != runtime::Status::ok) {
     counters_->clouds_no_slot.add();
@@ -238,7 +280,7 @@ void Node::ingest(std::int64_t taken_ns) noexcept {
   // Culled to the model's grid while copied: the slot's room holds in-grid points only, so a
   // dense cloud cannot lose an in-grid sector to the points before it.
   dds::ReadStats read;
-  (void)dds::read_points(msg, layout, grid_, slot.storage(), read);
+  (void)dds::read_points(msg, layout, *to_model, grid_, slot.storage(), read);
   slot.set_count(read.written + read.over_capacity);
   counters_->points_non_finite.add(read.non_finite);
   counters_->points_out_of_grid.add(read.outside);
@@ -285,8 +327,20 @@ void Node::writer_loop() noexcept {
       continue;
     }
     const std::int64_t stamp = slot.header().sensor_stamp_ns;
+    if (!to_output_.identity) {  // from the model's frame into the published one
+      const dds::PointTransform& c = to_output_.center;
+      for (detectors::Detection& d : slot.items()) {
+        const float x = d.box.x;
+        const float y = d.box.y;
+        const float z = d.box.z;
+        d.box.x = c.r[0] * x + c.r[1] * y + c.r[2] * z + c.t[0];
+        d.box.y = c.r[3] * x + c.r[4] * y + c.r[5] * z + c.t[1];
+        d.box.z = c.r[6] * x + c.r[7] * y + c.r[8] * z + c.t[2];
+        d.box.yaw += to_output_.yaw;
+      }
+    }
     const std::size_t n =
-        dds::fill_detected_objects(slot.items(), stamp, options_.frame_id.c_str(), msg,
+        dds::fill_detected_objects(slot.items(), stamp, output_frame_.c_str(), msg,
                                    pipeline_->model_config().backbone.direction_bins == 2);
     const std::int64_t taken_ns = slot.header().stamp_ns;
     (void)pipeline_->release_detections(slot);
@@ -313,6 +367,8 @@ NodeCounts Node::counts() const noexcept {
   }
   c.clouds_no_slot = counters_->clouds_no_slot.value();
   c.clouds_stale_stamp = counters_->clouds_stale_stamp.value();
+  c.clouds_unknown_frame = counters_->clouds_unknown_frame.value();
+  c.clouds_rejected += c.clouds_unknown_frame;
   c.points_non_finite = counters_->points_non_finite.value();
   c.points_out_of_grid = counters_->points_out_of_grid.value();
   c.points_over_capacity = counters_->points_over_capacity.value();

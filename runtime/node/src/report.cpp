@@ -43,6 +43,7 @@ std::string drops_text(const NodeCounts& c) {
       add(dds::to_string(static_cast<dds::CloudFault>(i)), c.rejected_by[i]);
     }
   }
+  add("unknown_frame", c.clouds_unknown_frame);
   const runtime::QueueCounts& f = c.pipeline.base.frames;
   add("superseded", f.dropped_superseded);
   add("queue_full", f.dropped_queue_full);

@@ -1,8 +1,10 @@
 #include "mixsup/dds/point_cloud.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <iterator>
 #include <limits>
 #include <vector>
 
@@ -511,6 +513,41 @@ TEST(DdsReadPoints, DenseCloudKeepsEveryInGridPointWhenCulled) {
   ASSERT_EQ(read_points(msg.get(), layout, grid, out, stats), 10'000U);
   EXPECT_EQ(stats.outside, points.size() - in_grid);
   EXPECT_EQ(stats.over_capacity, in_grid - 10'000U);
+}
+
+// The node's frames: a transform applied as points are read, before the box test; the
+// identity copies the points bit for bit.
+TEST(DdsReadPoints, TransformMovesPointsBeforeTheBoxTest) {
+  const std::vector<geometry::Point> points = {
+      {1.0F, 2.0F, 3.0F, 0.25F}, {10.0F, -1.0F, 0.5F, 0.5F}, {-4.0F, 0.0F, 1.7F, 0.75F}};
+  Sample<PointCloud2Msg> msg;
+  make_standard_cloud(msg.get(), points);
+  CloudLayout layout;
+  ASSERT_EQ(parse_layout(msg.get(), kCap, layout), CloudFault::none);
+  // A quarter turn about z and a lift: (x, y, z) -> (-y + 1, x, z - 1.73).
+  PointTransform tf;
+  const float r[9] = {0.0F, -1.0F, 0.0F, 1.0F, 0.0F, 0.0F, 0.0F, 0.0F, 1.0F};
+  std::copy(std::begin(r), std::end(r), std::begin(tf.r));
+  tf.t[0] = 1.0F;
+  tf.t[2] = -1.73F;
+  tf.identity = false;
+  // Moved, the second point lies at y = 10: outside; before the move it was inside.
+  const PointBox box{.x_min = -5.0F, .x_max = 5.0F, .y_min = -5.0F, .y_max = 5.0F};
+  std::vector<geometry::Point> out(8);
+  ReadStats stats;
+  ASSERT_EQ(read_points(msg.get(), layout, tf, box, out, stats), 2U);
+  EXPECT_EQ(stats.outside, 1U);
+  EXPECT_FLOAT_EQ(out[0].x, -1.0F);
+  EXPECT_FLOAT_EQ(out[0].y, 1.0F);
+  EXPECT_FLOAT_EQ(out[0].z, 3.0F - 1.73F);
+  EXPECT_EQ(out[0].intensity, 0.25F);
+  EXPECT_FLOAT_EQ(out[1].x, 1.0F);
+  EXPECT_FLOAT_EQ(out[1].y, -4.0F);
+  // The identity is a plain copy.
+  ASSERT_EQ(read_points(msg.get(), layout, PointTransform{}, PointBox{}, out, stats), 3U);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    EXPECT_EQ(std::memcmp(&out[i], &points[i], sizeof(geometry::Point)), 0) << i;
+  }
 }
 
 TEST(DdsReadPoints, EmptyCloudIsFine) {

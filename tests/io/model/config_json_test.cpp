@@ -71,6 +71,19 @@ TEST(ConfigJson, DirectionBinsRoundTripAndAreWrittenOnlyWhenOn) {
   EXPECT_NE(config_from_json(R"({"backbone": {"direction_bins": 3}})", back), "");
 }
 
+TEST(ConfigJson, SensorMountHeightRoundTripsAndIsWrittenOnlyWhenNotKittis) {
+  detectors::Config c = unusual();
+  EXPECT_EQ(config_to_json(c).find("sensor"), std::string::npos);  // old bytes kept
+  detectors::Config back;
+  ASSERT_EQ(config_from_json("{}", back), "");
+  EXPECT_EQ(back.sensor.mount_height, 1.73F);  // a config without it: KITTI's Velodyne
+  c.sensor.mount_height = 1.9F;
+  ASSERT_EQ(config_from_json(config_to_json(c), back), "");
+  EXPECT_EQ(back.sensor.mount_height, 1.9F);
+  EXPECT_NE(config_from_json(R"({"sensor": {"mount_height": -1}})", back), "");
+  EXPECT_NE(config_from_json(R"({"sensor": {"height": 1.9}})", back), "");  // unknown field
+}
+
 TEST(ConfigJson, MissingFieldsTakeTheDefaults) {
   detectors::Config back = unusual();
   ASSERT_EQ(config_from_json(R"({"decode": {"post_max": 50}})", back), "");

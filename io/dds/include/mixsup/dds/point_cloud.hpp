@@ -103,6 +103,14 @@ struct PointBox {
   float z_max = std::numeric_limits<float>::infinity();
 };
 
+// A rigid transform applied to every point as it is read: p' = r p + t (r row-major). The
+// node uses it to bring a cloud from its own frame into the model's before the box test.
+struct PointTransform {
+  float r[9] = {1.0F, 0.0F, 0.0F, 0.0F, 1.0F, 0.0F, 0.0F, 0.0F, 1.0F};
+  float t[3] = {0.0F, 0.0F, 0.0F};
+  bool identity = true;  // skip the arithmetic (points copied bit for bit)
+};
+
 // What one read_points call saw.
 struct ReadStats {
   std::size_t finite = 0;             // points with finite x, y and z
@@ -120,6 +128,10 @@ struct ReadStats {
 std::size_t read_points(const sensor_msgs_msg_dds__PointCloud2_& msg, const CloudLayout& layout,
                         const PointBox& box, std::span<geometry::Point> out,
                         ReadStats& stats) noexcept;
+// The same with every point moved by `transform` first (the box is in the moved frame).
+std::size_t read_points(const sensor_msgs_msg_dds__PointCloud2_& msg, const CloudLayout& layout,
+                        const PointTransform& transform, const PointBox& box,
+                        std::span<geometry::Point> out, ReadStats& stats) noexcept;
 // The same with the default box (every finite point).
 std::size_t read_points(const sensor_msgs_msg_dds__PointCloud2_& msg, const CloudLayout& layout,
                         std::span<geometry::Point> out, ReadStats& stats) noexcept;

@@ -93,8 +93,17 @@ struct Decode {
   SizePrior size_prior = kKittiSizePrior;
 };
 
+// The frame the model's points are in: the sensor's, x forward, y left, z up (right-handed),
+// origin at the sensor, which sat mount_height metres above a level road (KITTI's Velodyne:
+// 1.73). The node moves points from a vehicle frame (ground at z = 0) into this frame by
+// z - mount_height, and the boxes back by + mount_height (runtime/node/README.md, "Frames").
+struct SensorFrame {
+  float mount_height = 1.73F;
+};
+
 struct Config {
   PillarGrid grid{};
+  SensorFrame sensor{};
   Capacity capacity{};
   Backbone backbone{};
   Decode decode{};

@@ -16,9 +16,11 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "mixsup/dds/point_cloud.hpp"
 #include "mixsup/model/detector_file.hpp"
+#include "mixsup/node/frames.hpp"
 #include "mixsup/runtime/counter.hpp"
 #include "mixsup/runtime/latency_histogram.hpp"
 #include "mixsup/runtime/pipeline.hpp"
@@ -31,7 +33,14 @@ struct NodeOptions {
   std::string input_topic = "/sensing/lidar/pointcloud";
   std::string output_topic = "/perception/object_recognition/detection/objects";
   std::string status_topic = "/mixsup/status";
-  std::string frame_id = "base_link";  // of the published objects (points are in this frame)
+  // The vehicle frame: the published objects' frame, and a frame clouds may come in (ground
+  // at z = 0). Clouds in a sensor frame need that sensor's mount (runtime/node/README.md,
+  // "Frames"): "FRAME X Y Z ROLL PITCH YAW", the sensor frame's pose in the vehicle frame.
+  std::string frame_id = "base_link";
+  std::vector<std::string> sensor_mounts = {"velodyne 0 0 1.73 0 0 0"};
+  // The published objects' frame: empty for the vehicle frame, or a mount's frame (boxes
+  // moved into it; e.g. "velodyne" to compare with KITTI labels, which are in that frame).
+  std::string output_frame;
   std::uint32_t domain = 0;
   std::int32_t max_points = 0;  // per frame into the network; 0: the model's capacity
   std::uint64_t max_cloud_points = 1'000'000;  // clouds with more points are refused
@@ -87,6 +96,7 @@ struct NodeCounts {
   std::array<std::uint64_t, kCloudFaults> rejected_by{};
   std::uint64_t clouds_no_slot = 0;            // no free frame slot (counted by the pool as well)
   std::uint64_t clouds_stale_stamp = 0;        // header.stamp older than the deadline at take
+  std::uint64_t clouds_unknown_frame = 0;      // header.frame_id with no mount (in refused)
   std::uint64_t points_non_finite = 0;         // skipped by the reader
   std::uint64_t points_out_of_grid = 0;        // finite, outside the model's grid: culled on copy
   std::uint64_t points_over_capacity = 0;      // in the grid, beyond the frame slot's room
@@ -123,9 +133,9 @@ class Node {
  private:
   struct Dds;  // the participant, topics, reader and writers, and the pre-sized samples
   struct Counters {
-    runtime::Counter clouds_taken, clouds_no_slot, clouds_stale_stamp, points_non_finite,
-        points_out_of_grid, points_over_capacity, points_intensity_clamped, clouds_intensity_filled,
-        published, publish_failed, objects_published;
+    runtime::Counter clouds_taken, clouds_no_slot, clouds_stale_stamp, clouds_unknown_frame,
+        points_non_finite, points_out_of_grid, points_over_capacity, points_intensity_clamped,
+        clouds_intensity_filled, published, publish_failed, objects_published;
     std::array<runtime::Counter, kCloudFaults> rejected_by{};
     runtime::LatencyHistogram take_to_publish;
     runtime::LatencyHistogram stamp_to_publish;
@@ -143,9 +153,13 @@ class Node {
   std::unique_ptr<Counters> counters_;
   dds::IntensityOptions intensity_;  // its field views options_.intensity_field
   dds::PointBox grid_;               // the model's grid: points outside are culled on copy
+  FrameTable frames_;                // accepted frame ids -> their transform into the model's
+  BoxTransform to_output_;           // boxes: the model's frame -> the published frame
+  std::string output_frame_;         // the published frame_id
   std::atomic<bool> stop_threads_{false};
   std::uint64_t next_id_ = 0;
   std::int64_t last_log_ns_ = 0;
+  std::int64_t last_frame_log_ns_ = 0;
 };
 
 }  // namespace mixsup::node
