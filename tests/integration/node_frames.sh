@@ -19,7 +19,9 @@ serve() {  # serve NAME REPLAY-ARGS...: 3 clouds to a fresh listener that writes
 }
 serve sensor --frame-id velodyne
 serve vehicle --frame-id base_link --translate-z 1.73
-"$MIXSUP" replay --data "$WORK/data" --domain "$DOMAIN" --rate "$rate" --count 3 \
+# At 10 Hz whatever the build: refused clouds skip the network, and all three arrive within the
+# log line's one-second rate limit, so exactly one line names the frame.
+"$MIXSUP" replay --data "$WORK/data" --domain "$DOMAIN" --rate 10 --count 3 \
   --frame-id lidar_nowhere --wait-subscribers 20 --quiet > "$WORK/replay_unknown.out"
 sleep 1
 stop_and_wait "$node_pid" 20
