@@ -13,6 +13,7 @@ set(_mixsup_dds_idl
   geometry_msgs
   sensor_msgs
   autoware_perception_msgs
+  diagnostic_msgs
   mixsup_msgs)
 set(_mixsup_dds_idl_files "")
 set(_mixsup_dds_gen_sources "")
@@ -36,6 +37,7 @@ set_target_properties(mixsup_dds_types PROPERTIES MIXSUP_ROOM io)
 mixsup_library(mixsup_dds ROOM io
   SOURCES
     src/detections.cpp
+    src/diagnostics.cpp
     src/entities.cpp
     src/point_cloud.cpp
     src/sample.cpp

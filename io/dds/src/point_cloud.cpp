@@ -328,12 +328,7 @@ std::size_t read_points(const sensor_msgs_msg_dds__PointCloud2_& msg, const Clou
         continue;
       }
       if (!tf.identity) {
-        const float sx = x;
-        const float sy = y;
-        const float sz = z;
-        x = tf.r[0] * sx + tf.r[1] * sy + tf.r[2] * sz + tf.t[0];
-        y = tf.r[3] * sx + tf.r[4] * sy + tf.r[5] * sz + tf.t[1];
-        z = tf.r[6] * sx + tf.r[7] * sy + tf.r[8] * sz + tf.t[2];
+        tf.apply(x, y, z);
       }
       ++stats.finite;
       if (!(x >= box.x_min && x < box.x_max && y >= box.y_min && y < box.y_max && z >= box.z_min &&

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "mixsup/dds/detections.hpp"
+#include "mixsup/dds/diagnostics.hpp"
 #include "mixsup/dds/entities.hpp"
 #include "mixsup/dds/sample.hpp"
 #include "mixsup/dds/time.hpp"
@@ -39,7 +40,8 @@ struct ListenArgs {
   std::uint32_t max_objects = 500;
   double wait_publishers = 0.0;
   bool quiet = false;
-  bool status = false;  // the node's NodeStatus topic instead of DetectedObjects
+  bool status = false;       // the node's NodeStatus topic instead of DetectedObjects
+  bool diagnostics = false;  // /diagnostics (DiagnosticArray) instead of DetectedObjects
 };
 
 struct Received {
@@ -148,21 +150,35 @@ void print_status(const char* prefix, const dds::NodeStatusMsg& s) {
   std::fflush(stdout);
 }
 
-// The node's status topic: one line per sample, and the last one again at the end (scripts
-// read that line).
-void run_listen_status(const ListenArgs& a) {
-  if (!a.out.empty() || !a.manifest.empty() || !a.data.empty()) {
-    throw std::runtime_error(
-        "--status prints the node's status: --out, --manifest and --data "
-        "are for detections");
+void print_diagnostics(const char* prefix, const dds::DiagnosticArrayMsg& msg) {
+  for (const dds::Diagnostic& d : dds::read_diagnostic_array(msg)) {
+    std::printf("%s%s \"%s\" hardware_id \"%s\": %s;", prefix, dds::level_name(d.level).c_str(),
+                d.name.c_str(), d.hardware_id.c_str(), d.message.c_str());
+    for (const dds::KeyValue& kv : d.values) {
+      std::printf(" %s=%s", kv.key.c_str(), kv.value.c_str());
+    }
+    std::printf("\n");
   }
-  DdsEndpoint ep =
-      open_endpoint(a.domain, dds::TypeSupport<dds::NodeStatusMsg>::descriptor(), a.topic);
+  std::fflush(stdout);
+}
+
+// A health topic of the node (its status, or /diagnostics): one line per sample, and the last
+// one again at the end (scripts read that line).
+template <class Msg, class Print>
+void run_listen_health(const ListenArgs& a, const char* what, const char* type_name, Print print) {
+  if (!a.out.empty() || !a.manifest.empty() || !a.data.empty()) {
+    throw std::runtime_error(std::string(what) +
+                             " prints the node's health: --out, --manifest and --data "
+                             "are for detections");
+  }
+  DdsEndpoint ep = open_endpoint(a.domain, dds::TypeSupport<Msg>::descriptor(), a.topic);
   dds::Reader reader;
-  // The node writes its status best-effort, depth 1; a reliable reader would not match it.
+  // Best effort matches both the status writer (best effort) and the diagnostics one
+  // (reliable); depth 8 keeps a burst.
+  const std::string reader_name = std::string(type_name) + " reader";
   check(dds::Reader::create(ep.participant, ep.topic, {.reliable = false, .depth = 8}, reader),
-        "NodeStatus reader");
-  dds::Sample<dds::NodeStatusMsg> sample;
+        reader_name.c_str());
+  dds::Sample<Msg> sample;
   std::fprintf(stderr, "listen: subscribed to %s on domain %u\n",
                dds::Topic::dds_topic_name(a.topic).c_str(), a.domain);
   wait_for_publishers(reader, a.wait_publishers);
@@ -179,19 +195,30 @@ void run_listen_status(const ListenArgs& a) {
       }
       ++got;
       if (!a.quiet) {
-        print_status("listen: status ", sample.get());
+        print(std::string("listen: ") + what + " ", sample.get());
       }
     }
   }
-  std::printf("listen: received %zu NodeStatus\n", got);
+  std::printf("listen: received %zu %s\n", got, type_name);
   if (got > 0) {
-    print_status("listen: last status ", sample.get());
+    print(std::string("listen: last ") + what + " ", sample.get());
   }
 }
 
 void run_listen(const ListenArgs& a) {
   if (a.status) {
-    run_listen_status(a);
+    run_listen_health<dds::NodeStatusMsg>(
+        a, "status", "NodeStatus", [](const std::string& prefix, const dds::NodeStatusMsg& m) {
+          print_status(prefix.c_str(), m);
+        });
+    return;
+  }
+  if (a.diagnostics) {
+    run_listen_health<dds::DiagnosticArrayMsg>(
+        a, "diagnostics", "DiagnosticArray",
+        [](const std::string& prefix, const dds::DiagnosticArrayMsg& m) {
+          print_diagnostics(prefix.c_str(), m);
+        });
     return;
   }
   if (!a.manifest.empty() && a.out.empty()) {
@@ -276,9 +303,16 @@ void add_listen(CLI::App& app) {
   cmd->add_flag("--status", a->status,
                 "Read mixsup-node's status (mixsup_msgs/NodeStatus, topic /mixsup/status unless "
                 "--topic) instead of detections");
+  cmd->add_flag("--diagnostics", a->diagnostics,
+                "Read diagnostic_msgs/DiagnosticArray (topic /diagnostics unless --topic) "
+                "instead of detections")
+      ->excludes("--status");
   cmd->callback([a, topic] {
     if (a->status && topic->count() == 0) {
       a->topic = "/mixsup/status";
+    }
+    if (a->diagnostics && topic->count() == 0) {
+      a->topic = "/diagnostics";
     }
     install_stop_handlers();
     run_listen(*a);

@@ -42,6 +42,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--output-topic", o.output_topic, "ROS 2 topic of the detections")
       ->capture_default_str();
+  app.add_option("--diagnostics-topic", o.diagnostics_topic,
+                 "ROS 2 topic of diagnostic_msgs/DiagnosticArray, one per status period (empty: "
+                 "none)")
+      ->capture_default_str();
   app.add_option("--status-topic", o.status_topic, "ROS 2 topic of the node's status")
       ->capture_default_str();
   app.add_option("--frame-id", o.frame_id,

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "mixsup/dds/detections.hpp"
+#include "mixsup/dds/diagnostics.hpp"
 #include "mixsup/dds/entities.hpp"
 #include "mixsup/dds/point_cloud.hpp"
 #include "mixsup/dds/sample.hpp"
@@ -77,12 +78,13 @@ std::string warm_up(runtime::Pipeline& p) {
 
 struct Node::Dds {
   dds::Participant participant;
-  dds::Topic input, output, status;
+  dds::Topic input, output, status, diagnostics;
   dds::Reader reader;
-  dds::Writer writer, status_writer;
+  dds::Writer writer, status_writer, diagnostics_writer;
   dds::Sample<dds::PointCloud2Msg> cloud;
   dds::Sample<dds::DetectedObjectsMsg> objects;
   dds::Sample<dds::NodeStatusMsg> status_msg;
+  dds::Sample<dds::DiagnosticArrayMsg> diagnostics_msg;
   std::unique_ptr<PinnedWorker> worker;
 };
 
@@ -226,6 +228,20 @@ std::string Node::create(const NodeOptions& o, std::unique_ptr<Node>& out) {
       !e.ok()) {
     return fail("status writer", e);
   }
+  // ROS 2 tools subscribe to /diagnostics reliably (rclcpp's default QoS): so it is written.
+  if (!o.diagnostics_topic.empty()) {
+    if (auto e = dds::Topic::create(d.participant,
+                                    dds::TypeSupport<dds::DiagnosticArrayMsg>::descriptor(),
+                                    o.diagnostics_topic, d.diagnostics);
+        !e.ok()) {
+      return fail("diagnostics topic", e);
+    }
+    if (auto e = dds::Writer::create(d.participant, d.diagnostics, {.reliable = true, .depth = 1},
+                                     d.diagnostics_writer);
+        !e.ok()) {
+      return fail("diagnostics writer", e);
+    }
+  }
   // Sized once: Cyclone deserialises into these and reuses their buffers.
   if (!dds::reserve_point_cloud(d.cloud.get(), o.max_cloud_bytes / 16)) {
     return "--max-cloud-bytes " + std::to_string(o.max_cloud_bytes) + " is too large";
@@ -328,14 +344,8 @@ void Node::writer_loop() noexcept {
     }
     const std::int64_t stamp = slot.header().sensor_stamp_ns;
     if (!to_output_.identity) {  // from the model's frame into the published one
-      const dds::PointTransform& c = to_output_.center;
       for (detectors::Detection& d : slot.items()) {
-        const float x = d.box.x;
-        const float y = d.box.y;
-        const float z = d.box.z;
-        d.box.x = c.r[0] * x + c.r[1] * y + c.r[2] * z + c.t[0];
-        d.box.y = c.r[3] * x + c.r[4] * y + c.r[5] * z + c.t[1];
-        d.box.z = c.r[6] * x + c.r[7] * y + c.r[8] * z + c.t[2];
+        to_output_.center.apply(d.box.x, d.box.y, d.box.z);
         d.box.yaw += to_output_.yaw;
       }
     }
@@ -384,10 +394,7 @@ NodeCounts Node::counts() const noexcept {
 
 void Node::publish_status(const NodeCounts& now, const NodeCounts& before, double seconds) {
   dds::NodeStatusMsg& s = dds_->status_msg.get();
-  dds::from_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                   std::chrono::system_clock::now().time_since_epoch())
-                   .count(),
-               s.header.stamp);
+  dds::from_ns(system_now_ns(), s.header.stamp);
   s.frames_in = now.clouds_taken;
   s.frames_out = now.published;
   s.frames_dropped = frames_dropped(now);
@@ -399,6 +406,12 @@ void Node::publish_status(const NodeCounts& now, const NodeCounts& before, doubl
   s.latency_p99_ms = static_cast<float>(static_cast<double>(now.take_to_publish.p99_ns) * 1e-6);
   (void)dds::copy_string(s.drops, kStatusTextBytes, drops_text(now).c_str());
   (void)dds_->status_writer.write(&s);
+  if (!options_.diagnostics_topic.empty()) {
+    const dds::Diagnostic d = diagnostic(now, before, seconds, options_.weights);
+    dds::fill_diagnostic_array(std::span<const dds::Diagnostic>(&d, 1), system_now_ns(),
+                               options_.frame_id.c_str(), dds_->diagnostics_msg.get());
+    (void)dds_->diagnostics_writer.write(dds_->diagnostics_msg.ptr());
+  }
 }
 
 int Node::run(const std::atomic<bool>& stop, double duration_s) {

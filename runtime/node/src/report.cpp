@@ -55,6 +55,58 @@ std::string drops_text(const NodeCounts& c) {
   return out.empty() ? "none" : out;
 }
 
+dds::Diagnostic diagnostic(const NodeCounts& now, const NodeCounts& before, double seconds,
+                           const std::string& weights) {
+  dds::Diagnostic d;
+  d.name = "mixsup-node: detector";
+  const std::size_t slash = weights.find_last_of('/');
+  d.hardware_id = slash == std::string::npos ? weights : weights.substr(slash + 1);
+  const std::uint64_t failed = (now.pipeline.frames_network_failed + now.publish_failed) -
+                               (before.pipeline.frames_network_failed + before.publish_failed);
+  const std::uint64_t refused = now.clouds_rejected - before.clouds_rejected;
+  const std::uint64_t dropped = frames_dropped(now) - frames_dropped(before);
+  const std::uint64_t taken = now.clouds_taken - before.clouds_taken;
+  char buf[160];
+  if (failed > 0) {
+    d.level = dds::diagnostic_level::kError;
+    std::snprintf(buf, sizeof buf, "%llu frames failed in the network or publish this period",
+                  static_cast<unsigned long long>(failed));
+  } else if (refused > 0 || dropped > 0) {
+    d.level = dds::diagnostic_level::kWarn;
+    std::snprintf(buf, sizeof buf, "%llu clouds refused, %llu dropped this period",
+                  static_cast<unsigned long long>(refused),
+                  static_cast<unsigned long long>(dropped));
+  } else if (taken == 0) {
+    d.level = dds::diagnostic_level::kWarn;
+    std::snprintf(buf, sizeof buf, "no cloud this period");
+  } else {
+    d.level = dds::diagnostic_level::kOk;
+    std::snprintf(buf, sizeof buf, "serving");
+  }
+  d.message = buf;
+  auto add = [&d](const char* key, const std::string& value) { d.values.push_back({key, value}); };
+  auto count = [](std::uint64_t v) { return std::to_string(v); };
+  auto fixed = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.2f", v);
+    return std::string(b);
+  };
+  add("frames_in", count(now.clouds_taken));
+  add("frames_out", count(now.published));
+  add("frames_dropped", count(frames_dropped(now)));
+  add("clouds_refused", count(now.clouds_rejected));
+  add("objects_published", count(now.objects_published));
+  add("input_hz", fixed(rate(now.clouds_taken, before.clouds_taken, seconds)));
+  add("output_hz", fixed(rate(now.published, before.published, seconds)));
+  add("take_to_publish_p50_ms", fixed(ms(now.take_to_publish.p50_ns)));
+  add("take_to_publish_p99_ms", fixed(ms(now.take_to_publish.p99_ns)));
+  add("stamp_to_publish_p99_ms", fixed(ms(now.stamp_to_publish.p99_ns)));
+  add("points_out_of_grid", count(now.points_out_of_grid));
+  add("points_over_capacity", count(now.points_over_capacity));
+  add("drops", drops_text(now));
+  return d;
+}
+
 std::string Node::status_line(const NodeCounts& now, const NodeCounts& before, double seconds) {
   char buf[320];
   std::snprintf(buf, sizeof buf,

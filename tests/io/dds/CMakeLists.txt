@@ -2,6 +2,7 @@
 mixsup_test(dds_test
   SOURCES
     detections_test.cpp
+    diagnostics_test.cpp
     entities_test.cpp
     point_cloud_test.cpp
     point_cloud_fuzz_test.cpp

@@ -43,6 +43,12 @@ TEST(DdsTypeNames, AreTheRos2Names) {
   EXPECT_EQ(type_name<autoware_perception_msgs_msg_dds__DetectedObjects_>(),
             "autoware_perception_msgs::msg::dds_::DetectedObjects_");
   EXPECT_EQ(type_name<mixsup_msgs_msg_dds__NodeStatus_>(), "mixsup_msgs::msg::dds_::NodeStatus_");
+  EXPECT_EQ(type_name<diagnostic_msgs_msg_dds__DiagnosticArray_>(),
+            "diagnostic_msgs::msg::dds_::DiagnosticArray_");
+  EXPECT_EQ(type_name<diagnostic_msgs_msg_dds__DiagnosticStatus_>(),
+            "diagnostic_msgs::msg::dds_::DiagnosticStatus_");
+  EXPECT_EQ(type_name<diagnostic_msgs_msg_dds__KeyValue_>(),
+            "diagnostic_msgs::msg::dds_::KeyValue_");
 }
 
 TEST(DdsTypeNames, TypesAreKeyless) {
@@ -51,6 +57,7 @@ TEST(DdsTypeNames, TypesAreKeyless) {
   EXPECT_EQ(TypeSupport<autoware_perception_msgs_msg_dds__DetectedObjects_>::descriptor()->m_nkeys,
             0U);
   EXPECT_EQ(TypeSupport<mixsup_msgs_msg_dds__NodeStatus_>::descriptor()->m_nkeys, 0U);
+  EXPECT_EQ(TypeSupport<diagnostic_msgs_msg_dds__DiagnosticArray_>::descriptor()->m_nkeys, 0U);
 }
 
 TEST(DdsTypeNames, DescriptorSizeIsTheCStruct) {

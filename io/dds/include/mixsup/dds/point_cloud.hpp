@@ -109,6 +109,16 @@ struct PointTransform {
   float r[9] = {1.0F, 0.0F, 0.0F, 0.0F, 1.0F, 0.0F, 0.0F, 0.0F, 1.0F};
   float t[3] = {0.0F, 0.0F, 0.0F};
   bool identity = true;  // skip the arithmetic (points copied bit for bit)
+
+  // p <- r p + t, in place (identity or not: callers test `identity` to skip it).
+  void apply(float& x, float& y, float& z) const noexcept {
+    const float sx = x;
+    const float sy = y;
+    const float sz = z;
+    x = r[0] * sx + r[1] * sy + r[2] * sz + t[0];
+    y = r[3] * sx + r[4] * sy + r[5] * sz + t[1];
+    z = r[6] * sx + r[7] * sy + r[8] * sz + t[2];
+  }
 };
 
 // What one read_points call saw.

@@ -8,6 +8,7 @@
 
 #include "autoware_perception_msgs.h"
 #include "builtin_interfaces.h"
+#include "diagnostic_msgs.h"
 #include "geometry_msgs.h"
 #include "mixsup_msgs.h"
 #include "sensor_msgs.h"
@@ -60,6 +61,9 @@ using PointCloud2Msg = sensor_msgs_msg_dds__PointCloud2_;
 using DetectedObjectMsg = autoware_perception_msgs_msg_dds__DetectedObject_;
 using DetectedObjectsMsg = autoware_perception_msgs_msg_dds__DetectedObjects_;
 using NodeStatusMsg = mixsup_msgs_msg_dds__NodeStatus_;
+using KeyValueMsg = diagnostic_msgs_msg_dds__KeyValue_;
+using DiagnosticStatusMsg = diagnostic_msgs_msg_dds__DiagnosticStatus_;
+using DiagnosticArrayMsg = diagnostic_msgs_msg_dds__DiagnosticArray_;
 
 // TypeSupport<Msg>::descriptor(): the topic descriptor idlc generated for Msg.
 template <class Msg>
@@ -90,6 +94,9 @@ MIXSUP_DDS_TYPE_SUPPORT(autoware_perception_msgs_msg_dds__Shape_);
 MIXSUP_DDS_TYPE_SUPPORT(autoware_perception_msgs_msg_dds__DetectedObject_);
 MIXSUP_DDS_TYPE_SUPPORT(autoware_perception_msgs_msg_dds__DetectedObjects_);
 MIXSUP_DDS_TYPE_SUPPORT(mixsup_msgs_msg_dds__NodeStatus_);
+MIXSUP_DDS_TYPE_SUPPORT(diagnostic_msgs_msg_dds__KeyValue_);
+MIXSUP_DDS_TYPE_SUPPORT(diagnostic_msgs_msg_dds__DiagnosticStatus_);
+MIXSUP_DDS_TYPE_SUPPORT(diagnostic_msgs_msg_dds__DiagnosticArray_);
 
 #undef MIXSUP_DDS_TYPE_SUPPORT
 

@@ -33,6 +33,7 @@ struct NodeOptions {
   std::string input_topic = "/sensing/lidar/pointcloud";
   std::string output_topic = "/perception/object_recognition/detection/objects";
   std::string status_topic = "/mixsup/status";
+  std::string diagnostics_topic = "/diagnostics";  // DiagnosticArray each period; empty: off
   // The vehicle frame: the published objects' frame, and a frame clouds may come in (ground
   // at z = 0). Clouds in a sensor frame need that sensor's mount (runtime/node/README.md,
   // "Frames"): "FRAME X Y Z ROLL PITCH YAW", the sensor frame's pose in the vehicle frame.
