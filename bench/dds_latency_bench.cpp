@@ -1,20 +1,28 @@
 // mixsup's own publish -> take latency for LiDAR clouds on loopback DDS, measured like
 // Cyclone's ddsperf ping/pong: a forked pong process takes each cloud and writes it back, the
 // ping side times write -> echo taken and reports RTT/2. Both sides use io/dds (the node's
-// wrappers, pre-sized samples, XCDR1 PointCloud2 on rt/ topics). Two Cyclone configurations:
+// wrappers, pre-sized samples, XCDR1 PointCloud2 on rt/ topics). Three Cyclone configurations:
 //   default  Cyclone 0.10's defaults on lo (runtime/node/config/cyclonedds-loopback-default.xml)
 //   tuned    64 kB messages and fragments, 4 MiB socket buffers (cyclonedds-loopback.xml)
+//   shm      tuned + iceoryx shared memory (cyclonedds-shm.xml; RouDi started here if needed)
 // each on its own domain, created from the file with dds_create_domain. Compare with ddsperf in
-// the same run: bench/dds_ddsperf prints its figures for the same two files.
+// the same run: bench/dds_ddsperf prints its figures for the same two files. ddsperf quotes
+// medians of per-second lines, so the counter p50_ms is the one to set beside its p50 (the time
+// column is Google Benchmark's mean, which a few slow round trips move a long way); faults/rt
+// counts the ping process's minor page faults per round trip.
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <fcntl.h>
+#include <filesystem>
 #include <fstream>
 #include <signal.h>
 #include <sstream>
 #include <string>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
@@ -36,8 +44,10 @@ using Cloud = dds::PointCloud2Msg;
 #error "MIXSUP_SOURCE_DIR must name the source tree (for the Cyclone configuration files)"
 #endif
 
-const char* const kConfigs[] = {"cyclonedds-loopback-default.xml", "cyclonedds-loopback.xml"};
+const char* const kConfigs[] = {"cyclonedds-loopback-default.xml", "cyclonedds-loopback.xml",
+                                "cyclonedds-shm.xml"};
 constexpr std::uint32_t kBaseDomain = 190;
+constexpr int kWarmUpRounds = 20;
 
 std::string read_config(int which) {
   const std::string path =
@@ -70,7 +80,7 @@ void must(const dds::DdsError& e, const char* what) {
 void open(int config, bool ping_side, Endpoints& ep) {
   const std::uint32_t domain = kBaseDomain + static_cast<std::uint32_t>(config);
   // Once per process and configuration: later repetitions join the domain made first.
-  static bool created[2] = {false, false};
+  static bool created[3] = {false, false, false};
   if (!created[config]) {
     const std::string xml = read_config(config);
     if (dds_create_domain(domain, xml.c_str()) < 0) {
@@ -118,7 +128,10 @@ void wait_matched(Endpoints& ep) {
         continue;
       }
       if (s->width == 0) {
-        std::_Exit(0);
+        // A normal exit, after Cyclone is closed: iceoryx's runtime deregisters from RouDi on
+        // the way out (RouDi aborts at its own shutdown over an app that vanished).
+        (void)dds_delete(DDS_CYCLONEDDS_HANDLE);
+        std::exit(0);
       }
       (void)ep.writer.write(s.ptr());
     }
@@ -127,9 +140,74 @@ void wait_matched(Endpoints& ep) {
 
 namespace {
 
+constexpr int kShmConfig = 2;
+
+bool roudi_running() {
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc", ec)) {
+    std::ifstream comm(entry.path() / "comm");
+    std::string name;
+    if (comm >> name && name == "iox-roudi") {
+      return true;
+    }
+  }
+  return false;
+}
+
+// iceoryx's RouDi for the shared-memory rows: one for the whole process, since the domain made
+// from cyclonedds-shm.xml registers with it once (and Cyclone aborts after 60 s without one).
+// Started with runtime/node/config/roudi.toml unless one runs already; stopped at exit.
+class RouDi {
+ public:
+  ~RouDi() {
+    if (pid_ > 0) {
+      kill(pid_, SIGINT);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+  // Empty when RouDi runs, else why not.
+  std::string ensure() {
+    if (pid_ > 0 || roudi_running()) {
+      return {};
+    }
+    const std::string config = std::string(MIXSUP_SOURCE_DIR) + "/runtime/node/config/roudi.toml";
+    pid_ = fork();
+    if (pid_ == 0) {
+      prctl(PR_SET_PDEATHSIG, SIGINT);
+      const int null = ::open("/dev/null", O_WRONLY);
+      dup2(null, STDOUT_FILENO);
+      execlp("iox-roudi", "iox-roudi", "-c", config.c_str(), static_cast<char*>(nullptr));
+      std::_Exit(127);
+    }
+    for (int i = 0; i < 100; ++i) {  // ready once its management segment exists
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      int status = 0;
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        pid_ = 0;
+        return "iox-roudi did not start (install it: toolchain/install-deps installs iceoryx)";
+      }
+      if (std::filesystem::exists("/dev/shm/iceoryx_mgmt")) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        return {};
+      }
+    }
+    return "iox-roudi started but made no /dev/shm/iceoryx_mgmt in 5 s";
+  }
+
+ private:
+  pid_t pid_ = 0;
+};
+
 void BM_CloudPingPong(benchmark::State& state) {
   const int config = static_cast<int>(state.range(0));
   const auto points = static_cast<std::uint32_t>(state.range(1));
+  static RouDi roudi;
+  if (config == kShmConfig) {
+    if (const std::string why = roudi.ensure(); !why.empty()) {
+      state.SkipWithError(why.c_str());
+      return;
+    }
+  }
   // fork + exec, never a bare fork: this process runs Cyclone's threads after the first run.
   const std::string arg = "--pong=" + std::to_string(config) + "," + std::to_string(points);
   const pid_t child = fork();
@@ -153,12 +231,14 @@ void BM_CloudPingPong(benchmark::State& state) {
     dds_sample_info_t info{};
     std::int64_t lost = 0;
     (void)dds::fill_cloud(cloud, 0, "lidar", out.get());
-    for (auto _ : state) {
+    std::vector<double> half_rtt;
+    half_rtt.reserve(static_cast<std::size_t>(state.max_iterations));
+    // One write -> echo taken; false when no echo came within 2 s (a reliable echo of keep-last
+    // 1 can still be lost if a newer one overwrote it).
+    auto round_trip = [&] {
       const auto t0 = std::chrono::steady_clock::now();
       (void)ep.writer.write(out.ptr());
       bool got = false;
-      // A reliable echo of keep-last 1 can still be lost if a newer one overwrote it; give up on
-      // this round trip after 2 s and count it.
       while (!got && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(2)) {
         if (ep.reader.wait(100'000'000)) {
           while (ep.reader.take_one(echo.ptr(), info) > 0) {
@@ -166,11 +246,34 @@ void BM_CloudPingPong(benchmark::State& state) {
           }
         }
       }
+      return got;
+    };
+    // Untimed: the first round trips fault in Cyclone's buffers on both sides (25 faults each
+    // against 2.5 later), which ddsperf's median of per-second lines leaves out as well.
+    for (int i = 0; i < kWarmUpRounds; ++i) {
+      (void)round_trip();
+    }
+    rusage before{};
+    getrusage(RUSAGE_SELF, &before);
+    for (auto _ : state) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const bool got = round_trip();
       const double rtt =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       lost += got ? 0 : 1;
       state.SetIterationTime(rtt / 2.0);
+      half_rtt.push_back(rtt / 2.0);
     }
+    rusage after{};
+    getrusage(RUSAGE_SELF, &after);
+    const auto rounds = static_cast<double>(half_rtt.size());
+    std::sort(half_rtt.begin(), half_rtt.end());
+    auto quantile = [&half_rtt](double q) {
+      return half_rtt[static_cast<std::size_t>(q * static_cast<double>(half_rtt.size() - 1))];
+    };
+    state.counters["p50_ms"] = quantile(0.5) * 1e3;
+    state.counters["p99_ms"] = quantile(0.99) * 1e3;
+    state.counters["faults/rt"] = static_cast<double>(after.ru_minflt - before.ru_minflt) / rounds;
     state.counters["lost"] = static_cast<double>(lost);
     state.counters["MiB"] = static_cast<double>(16.0 * points / (1 << 20));
     state.SetLabel(kConfigs[config]);
@@ -187,14 +290,22 @@ void BM_CloudPingPong(benchmark::State& state) {
   }
 }
 // 2 MiB = 131,072 points of 16 bytes (the size; a 64-beam spinning LiDAR's cloud).
+// Cyclone's defaults take ~40 ms a round trip: 100 of them; the tuned rows 1,000, so that p99
+// is more than the second-slowest round trip.
 BENCHMARK(BM_CloudPingPong)
     ->ArgNames({"config", "points"})
     ->Args({0, 131072})
-    ->Args({1, 131072})
-    ->Args({1, 8192})
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond)
     ->Iterations(100);
+BENCHMARK(BM_CloudPingPong)
+    ->ArgNames({"config", "points"})
+    ->Args({1, 131072})
+    ->Args({1, 8192})
+    ->Args({2, 131072})
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1000);
 
 }  // namespace
 

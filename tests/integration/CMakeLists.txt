@@ -15,7 +15,7 @@ if(MIXSUP_SANITIZE)
   set(_sanitized 1)
 endif()
 foreach(t node_rate node_malformed node_restart node_bad_weights node_status node_layouts
-          node_weights_rewrite node_stamp_deadline node_frames)
+          node_weights_rewrite node_stamp_deadline node_frames node_shm)
   add_test(NAME Integration.${t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${t}.sh)
   set_tests_properties(Integration.${t} PROPERTIES
     ENVIRONMENT "MIXSUP=$<TARGET_FILE:mixsup>;NODE=$<TARGET_FILE:mixsup-node>;WEIGHTS=${_weights};CYCLONEDDS_URI=${_cyclone};WORK=${CMAKE_CURRENT_BINARY_DIR}/${t};DOMAIN=${_domain};SANITIZED=${_sanitized}"
@@ -24,3 +24,5 @@ foreach(t node_rate node_malformed node_restart node_bad_weights node_status nod
 endforeach()
 # The 10 Hz test measures drops under a steady rate: alone on the machine, not beside a build.
 set_tests_properties(Integration.node_rate PROPERTIES RUN_SERIAL TRUE)
+# Reads the host's UDP counter, and RouDi is one per host: alone. 77: iceoryx not installed.
+set_tests_properties(Integration.node_shm PROPERTIES RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
