@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Shared memory: with runtime/node/config/cyclonedds-shm.xml and iceoryx's RouDi running, the
-# clouds of a replay reach the node through iceoryx, not UDP, and every one is served.
+# clouds of a replay reach the node through iceoryx, not UDP, and every one is served
+# (sanitized builds: every one accounted for).
 # Evidence, both needed: Cyclone's own trace says the replay's writer and the node's reader
 # took the shared-memory path, and the loopback interface carried less than a tenth of the
 # clouds' bytes during the replay (over UDP it carries all of them, ~1.9 MB a cloud). Runs alone
@@ -8,6 +9,10 @@
 source "$(dirname "$0")/lib.sh"
 command -v iox-roudi > /dev/null || { echo "SKIP: iox-roudi not found (toolchain/install-deps installs iceoryx)"; exit 77; }
 source_dir=$(cd "$(dirname "$0")/../.." && pwd)
+# RouDi reserves ~210 MiB of /dev/shm with runtime/node/config/roudi.toml (a container's
+# default /dev/shm is 64 MiB).
+shm_free_kib=$(df --output=avail -k /dev/shm | tail -1)
+[ "$shm_free_kib" -ge $((256 * 1024)) ] || { echo "SKIP: /dev/shm has $((shm_free_kib / 1024)) MiB free, RouDi needs ~210"; exit 77; }
 if ! pgrep -x iox-roudi > /dev/null; then
   iox-roudi -c "$source_dir/runtime/node/config/roudi.toml" > "$WORK/roudi.log" 2>&1 &
   roudi_pid=$!
@@ -34,10 +39,17 @@ stop_and_wait "$listen_pid" 20
 stop_and_wait "$node_pid" 20
 totals=$(grep '^node totals:' "$WORK/node.out")
 echo "$totals"
-[ "$(field "$totals" taken)" -eq "$clouds" ] || fail "the node took $(field "$totals" taken) of $clouds clouds"
-[ "$(field "$totals" published)" -eq "$clouds" ] || fail "published $(field "$totals" published) of $clouds"
-grep -q "^listen: received $clouds DetectedObjects" "$WORK/listen.out" ||
-  fail "the listener did not receive $clouds messages: $(grep '^listen: received' "$WORK/listen.out")"
+taken=$(field "$totals" taken)
+published=$(field "$totals" published)
+dropped=$(field "$totals" dropped)
+[ "$taken" -eq "$clouds" ] || fail "the node took $taken of $clouds clouds"
+# Sanitized builds serve slower than the replay's rate and drop (latest wins): the accounting
+# must still hold, and at least one cloud must make it through.
+[ "$((published + dropped))" -eq "$taken" ] || fail "published $published + dropped $dropped != taken $taken"
+[ "$published" -ge 1 ] || fail "nothing published"
+[ "${SANITIZED:-0}" = 1 ] || [ "$published" -eq "$clouds" ] || fail "published $published of $clouds"
+grep -q "^listen: received $published DetectedObjects" "$WORK/listen.out" ||
+  fail "the listener did not receive the $published messages: $(grep '^listen: received' "$WORK/listen.out")"
 grep -lq "Writer's topic name will be DDS:Cyclone:rt/sensing/lidar/pointcloud" "$WORK"/cyclone_*.log ||
   fail "no writer of the clouds took the shared-memory path: $(cat "$WORK"/cyclone_*.log | head -20)"
 grep -lq "Reader's topic name will be DDS:Cyclone:rt/sensing/lidar/pointcloud" "$WORK"/cyclone_*.log ||
@@ -49,4 +61,4 @@ echo "loopback bytes during the replay: $sent; the clouds' points alone: $cloud_
 if [ -n "${roudi_pid:-}" ]; then
   kill -INT "$roudi_pid" && wait "$roudi_pid" || true  # leaves no stale segments behind
 fi
-echo "PASS: $clouds clouds through iceoryx, $sent bytes on lo"
+echo "PASS: $clouds clouds through iceoryx ($published served), $sent bytes on lo"
