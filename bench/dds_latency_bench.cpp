@@ -248,8 +248,8 @@ void BM_CloudPingPong(benchmark::State& state) {
       }
       return got;
     };
-    // Untimed: the first round trips fault in Cyclone's buffers on both sides (25 faults each
-    // against 2.5 later), which ddsperf's median of per-second lines leaves out as well.
+    // Untimed: the first round trips fault in Cyclone's buffers on both sides (none fault once
+    // warm), which ddsperf's median of per-second lines leaves out as well.
     for (int i = 0; i < kWarmUpRounds; ++i) {
       (void)round_trip();
     }
