@@ -59,6 +59,7 @@ TEST(DoorbellTest, ASleepingWaiterIsWokenByTheRing) {
 
 // The consumer pattern under a producer that never pauses and one that always pauses: every
 // item arrives, and no wait ever runs into its (long) timeout, which a lost ring would cause.
+// (CI once saw a false return 81 ms into the run: a stale wake-up, not a timeout.)
 TEST(DoorbellTest, NoRingIsLostBetweenTheLookAndTheSleep) {
   MIXSUP_REQUIRE_THREADS();
   for (const bool pause : {false, true}) {
@@ -74,7 +75,10 @@ TEST(DoorbellTest, NoRingIsLostBetweenTheLookAndTheSleep) {
           ++consumed;
           continue;
         }
-        if (!bell.wait(seen, 2'000'000'000)) {
+        // A false return alone is not a lost ring: a wake-up system call of an earlier ring
+        // may land on this later sleep (a spurious wake-up). A lost ring sleeps the full 2 s.
+        const Clock::time_point t0 = Clock::now();
+        if (!bell.wait(seen, 2'000'000'000) && elapsed_ns(t0) >= 1'000'000'000) {
           ++timeouts;
         }
       }
