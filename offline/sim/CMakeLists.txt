@@ -1,7 +1,9 @@
 mixsup_library(mixsup_sim ROOM offline
   SOURCES
+    src/appearance.cpp
     src/clutter.cpp
     src/ground.cpp
+    src/intensity_census.cpp
     src/objects.cpp
     src/presets.cpp
     src/primitive.cpp

@@ -4,8 +4,11 @@ mixsup_test(sim_test
     sim/primitive_test.cpp
     sim/scene_test.cpp
     sim/sensor_test.cpp
-  DEPS mixsup::sim mixsup::geometry
+    sim/street_test.cpp
+  DEPS mixsup::sim mixsup::geometry mixsup::kitti
   LABELS offline)
+target_compile_definitions(sim_test PRIVATE
+  MIXSUP_KITTI_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/kitti")
 
 add_subdirectory(labels)
 add_subdirectory(render)

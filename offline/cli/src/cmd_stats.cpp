@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "mixsup/kitti/dataset.hpp"
+#include "mixsup/sim/intensity_census.hpp"
 
 #include "commands.hpp"
 #include "progress.hpp"
@@ -42,7 +43,23 @@ struct Summary {
   }
 };
 
-void run_stats(const std::filesystem::path& dir, std::size_t limit) {
+void print_intensity(const sim::IntensityCensus& census) {
+  std::printf(
+      "\nIntensity in the camera's view (x > 0, |y| < 0.8 x), ground by 2 m cells "
+      "(offline/sim/README.md, \"Appearance\"):\n\n"
+      "| group | points | zeros | p10 | p25 | median | p75 | p90 | mean | hundredths |\n"
+      "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
+  for (std::size_t g = 0; g < sim::kIntensityGroups; ++g) {
+    const auto group = static_cast<sim::IntensityGroup>(g);
+    const sim::IntensitySummary s = census.summary(group);
+    const std::string name(sim::intensity_group_name(group));
+    std::printf("| %s | %zu | %.1f %% | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %s |\n",
+                name.c_str(), s.count, 100.0 * s.zero_share, s.quantile[0], s.quantile[1],
+                s.quantile[2], s.quantile[3], s.quantile[4], s.mean, s.hundredths ? "yes" : "no");
+  }
+}
+
+void run_stats(const std::filesystem::path& dir, std::size_t limit, bool intensity) {
   std::vector<std::string> ids = kitti::list_frames(dir);
   if (limit > 0 && ids.size() > limit) {
     ids.resize(limit);
@@ -52,10 +69,14 @@ void run_stats(const std::filesystem::path& dir, std::size_t limit) {
   std::map<std::string, std::array<std::size_t, 4>> by_difficulty;
   std::map<std::string, Summary> points_per_object;
   bool point_labels = false;
+  sim::IntensityCensus census;
   Progress progress("stats", ids.size());
   for (std::size_t i = 0; i < ids.size(); ++i) {
     const io::Frame f = kitti::read_frame(dir, ids[i]);
     point_labels = point_labels || f.has_point_labels();
+    if (intensity) {
+      census.add(f);
+    }
     points.add(static_cast<double>(f.points.size()));
     for (const io::Object& o : f.objects) {
       const std::string type(io::kitti_name(o.type));
@@ -88,6 +109,9 @@ void run_stats(const std::filesystem::path& dir, std::size_t limit) {
   }
   std::printf(
       "\nDifficulty counts are exclusive (an Easy object is not also counted as Moderate).\n");
+  if (intensity) {
+    print_intensity(census);
+  }
 }
 
 }  // namespace
@@ -98,11 +122,15 @@ void add_stats(CLI::App& app) {
                                  "difficulty, points per object of a data set");
   auto dir = std::make_shared<std::string>();
   auto limit = std::make_shared<std::size_t>(0);
+  auto intensity = std::make_shared<bool>(false);
   cmd->add_option("dir", *dir, "Data set folder (KITTI layout: velodyne/, label_2/, calib/)")
       ->required()
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--limit", *limit, "Read only the first N frames (0: all)");
-  cmd->callback([dir, limit] { run_stats(*dir, *limit); });
+  cmd->add_flag("--intensity", *intensity,
+                "Also the intensity's distribution per group (ground near and far, car, "
+                "pedestrian, cyclist, other), measured alike on real and simulated frames");
+  cmd->callback([dir, limit, intensity] { run_stats(*dir, *limit, *intensity); });
 }
 
 }  // namespace mixsup::cli

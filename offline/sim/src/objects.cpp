@@ -83,7 +83,87 @@ Primitive rod(const Vector3d& a, const Vector3d& b, double thickness, Material m
   return make_box(axis_pose(0.5 * (a + b), ab), Vector3d(thickness, thickness, ab.norm()), m, cls);
 }
 
-Parts build_car(Rng& rng, double variety) {
+namespace {
+
+struct CarShape {
+  double l, w, h, clearance, belt, roof, cabin_l, cabin_w, wheel_r, axle;
+};
+
+// Front and back differ the way they do on a street: a long, lower bonnet ahead of a cabin set
+// back, a raked windscreen (the cabin is a box sheared rearwards with height), a higher boot
+// deck, retro-reflective tail lights and weaker headlights. Seen from either end, or in a side
+// profile, the car is no longer its own mirror image, so its heading's sign can be learnt.
+void build_car_front(Rng& rng, const CarShape& s, CarStyle style, Material body, Parts& parts) {
+  constexpr auto kCls = io::PointClass::car;
+  const Material glass{0.08F, 0.4F};
+  const Material tire{0.05F, 0.2F};
+  const Material plate{0.9F, 0.0F};
+  const Material tail_light{0.85F, 0.0F};
+  const Material head_light{0.3F, 0.0F};
+  const bool long_cabin = style == CarStyle::estate || style == CarStyle::suv;
+  const double cabin_l = long_cabin ? s.cabin_l : s.l * rng.uniform(0.4, 0.5);
+  // Where the windscreen meets the bonnet, measured from the nose: 32-40 % of the length.
+  const double screen_base = s.l / 2.0 - s.l * rng.uniform(0.32, 0.4);
+  const double bonnet_drop = rng.uniform(0.05, 0.12);  // the bonnet sits below the boot deck
+  const double rake = rng.uniform(0.7, 1.1);           // windscreen run per unit of rise
+  const double cabin_h = s.h - s.roof - s.belt;
+
+  // Boot and cabin floor at belt height from the tail to the windscreen's base; the bonnet ahead.
+  const double rear_len = screen_base + s.l / 2.0;
+  parts.push_back(
+      make_box(pose_at({screen_base - 0.5 * rear_len, 0.0, 0.5 * (s.clearance + s.belt)}),
+               {rear_len, s.w, s.belt - s.clearance}, body, kCls));
+  const double bonnet_len = s.l / 2.0 - screen_base;
+  const double bonnet_top = s.belt - bonnet_drop;
+  parts.push_back(
+      make_box(pose_at({screen_base + 0.5 * bonnet_len, 0.0, 0.5 * (s.clearance + bonnet_top)}),
+               {bonnet_len, s.w, bonnet_top - s.clearance}, body, kCls));
+  if (style == CarStyle::open_top) {
+    const Material seat{0.15F, 0.0F};
+    parts.push_back(make_box(pose_at({screen_base - 0.1, 0.0, 0.5 * (s.belt + s.h)}),
+                             {0.06, s.cabin_w, s.h - s.belt}, glass, kCls));
+    for (const double sy : {-0.25, 0.25}) {
+      const Vector3d back(screen_base - 0.85, sy * s.w, s.belt + 0.12);
+      parts.push_back(make_box(pose_at(back), {0.12, 0.45, 0.5}, seat, kCls));
+      if (sy < 0.0 || rng.bernoulli(0.5)) {
+        parts.push_back(make_ellipsoid(pose_at(back + Vector3d(0.15, 0.0, 0.4)),
+                                       Vector3d(0.1, 0.09, 0.12), {0.35F, 0.0F}, kCls));
+      }
+    }
+  } else {
+    // The cabin's front edge at the belt is the windscreen's base; shearing x by -rake per
+    // metre of height leans its front (and back) rearwards. Its back edge at the roof stays on
+    // the car (long cabins are shortened to fit).
+    const double mid_z = s.belt + 0.5 * cabin_h;
+    const double lean = rake * 0.5 * cabin_h;
+    const double len = std::min(cabin_l, screen_base + s.l / 2.0 - 0.05 - 2.0 * lean);
+    const double cabin_x = screen_base - 0.5 * len - lean;  // before the shear
+    Eigen::Affine3d shear = Eigen::Affine3d::Identity();
+    shear.linear()(0, 2) = -rake;
+    shear.translation() = Vector3d(rake * mid_z, 0.0, 0.0);
+    parts.push_back(transformed(
+        make_box(pose_at({cabin_x, 0.0, mid_z}), {len, s.cabin_w, cabin_h}, glass, kCls), shear));
+    parts.push_back(make_box(pose_at({cabin_x - lean, 0.0, s.h - 0.5 * s.roof}),
+                             {len, s.cabin_w, s.roof}, body, kCls));
+  }
+  for (const double sx : {-1.0, 1.0}) {
+    for (const double sy : {-1.0, 1.0}) {
+      parts.push_back(
+          wheel({sx * s.axle, sy * (s.w / 2.0 - 0.11), s.wheel_r}, s.wheel_r, 0.2, tire, kCls));
+      // Lights at the corners: red reflectors at the tail, clear glass at the nose.
+      const double light_z = sx < 0.0 ? s.belt - 0.12 : bonnet_top - 0.1;
+      parts.push_back(
+          make_box(pose_at({sx * (s.l / 2.0 - 0.015), sy * (s.w / 2.0 - 0.22), light_z}),
+                   {0.03, 0.3, 0.12}, sx < 0.0 ? tail_light : head_light, kCls));
+    }
+    parts.push_back(make_box(pose_at({sx * (s.l / 2.0 - 0.01), 0.0, sx < 0.0 ? 0.6 : 0.4}),
+                             {0.02, 0.5, 0.12}, plate, kCls));
+  }
+}
+
+}  // namespace
+
+Parts build_car(Rng& rng, double variety, bool front) {
   constexpr auto kCls = io::PointClass::car;
   // Drawn first and only when asked for, so that a world without variety is unchanged.
   const CarStyle style = variety > 0.0 && rng.bernoulli(variety)
@@ -116,6 +196,13 @@ Parts build_car(Rng& rng, double variety) {
   }
 
   Parts parts;
+  if (front) {
+    // A car with a front (README "Cars with a front"): drawn after everything above, so the
+    // symmetric car of the older worlds keeps its draws.
+    build_car_front(rng, {l, w, h, clearance, belt, roof, cabin_l, cabin_w, r, axle}, style, body,
+                    parts);
+    return parts;
+  }
   parts.push_back(make_box(pose_at({0.0, 0.0, 0.5 * (clearance + belt)}), {l, w, belt - clearance},
                            body, kCls));
   if (style == CarStyle::open_top) {

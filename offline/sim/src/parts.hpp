@@ -29,7 +29,8 @@ using Parts = std::vector<Primitive>;
 enum class CarStyle { saloon, estate, suv, open_top };
 enum class PedestrianStyle { adult, child, long_coat };
 enum class CyclistStyle { leaning, upright, carrier };
-[[nodiscard]] Parts build_car(Rng& rng, double variety = 0.0);
+// front: the car of README "Cars with a front" (bonnet, raked windscreen, tail lights).
+[[nodiscard]] Parts build_car(Rng& rng, double variety = 0.0, bool front = false);
 [[nodiscard]] Parts build_pedestrian(Rng& rng, double variety = 0.0);
 [[nodiscard]] Parts build_cyclist(Rng& rng, double variety = 0.0);
 

@@ -7,7 +7,7 @@
 namespace mixsup::sim {
 namespace {
 
-constexpr std::array<std::string_view, 4> kNames{"default", "easy", "dense", "varied"};
+constexpr std::array<std::string_view, 5> kNames{"default", "easy", "dense", "varied", "street"};
 
 }  // namespace
 
@@ -56,6 +56,20 @@ ScenePreset preset(std::string_view name) {
     p.car_lookalikes = {2, 5};
     p.clutter_per_100m = 16.0;
     p.lookalike_probability = 0.8;
+    return p;
+  }
+  if (name == "street") {
+    // Issue 21's world: varied's forms and look-alikes, cars with a front, the appearance of
+    // the real KITTI frames, and more of the background that fills real frames with false
+    // positives (walls, fences, hedges and bushes instead of buildings; trees closer together).
+    p.variety = 0.4;
+    p.car_lookalikes = {2, 5};
+    p.clutter_per_100m = 16.0;
+    p.lookalike_probability = 0.8;
+    p.building_share = 0.45;
+    p.tree_spacing = 9.0;
+    p.cars_have_a_front = true;
+    p.appearance = Appearance::kitti;
     return p;
   }
   std::string valid;

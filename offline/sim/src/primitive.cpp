@@ -129,9 +129,9 @@ Primitive make_cylinder(const Eigen::Isometry3d& pose, double radius, double hei
               instance);
 }
 
-Primitive transformed(const Primitive& p, const Eigen::Isometry3d& motion) {
-  const Eigen::Matrix3d a = motion.linear() * p.a.cast<double>();
-  const Eigen::Vector3d c = motion * p.c.cast<double>();
+Primitive transformed(const Primitive& p, const Eigen::Affine3d& map) {
+  const Eigen::Matrix3d a = map.linear() * p.a.cast<double>();
+  const Eigen::Vector3d c = map * p.c.cast<double>();
   Primitive q = p;
   q.a = a.cast<float>();
   q.inv = a.inverse().cast<float>();
@@ -142,6 +142,10 @@ Primitive transformed(const Primitive& p, const Eigen::Isometry3d& motion) {
     q.hi[k] = static_cast<float>(c[k] + h);
   }
   return q;
+}
+
+Primitive transformed(const Primitive& p, const Eigen::Isometry3d& motion) {
+  return transformed(p, Eigen::Affine3d(motion.matrix()));
 }
 
 float intersect_unit(const Primitive& p, const Eigen::Vector3f& origin_unit,

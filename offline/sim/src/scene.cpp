@@ -314,7 +314,7 @@ Spot vehicle_spot(Rng& rng, const RoadFrame& rf, double w, bool parked) {
 void place_cars(World& w, const ScenePreset& preset, const std::vector<RoadFrame>& roads, int n) {
   Rng& rng = w.rng();
   for (int i = 0; i < n; ++i) {
-    const Parts car = detail::build_car(rng, preset.variety);
+    const Parts car = detail::build_car(rng, preset.variety, preset.cars_have_a_front);
     const double width = tight_box(car, 0.0).w;
     for (int t = 0; t < kTries; ++t) {
       const RoadFrame& rf = pick_road(rng, roads, 0.75);
@@ -487,7 +487,16 @@ Scene make_scene(const ScenePreset& preset, std::uint64_t seed) {
   Scene scene;
   scene.preset = preset.name;
   scene.seed = seed;
+  scene.appearance = preset.appearance;
   Ground& g = scene.ground;
+  if (preset.appearance == Appearance::kitti) {
+    // Fitted to the ground of the real frames (README "Appearance"): KITTI's asphalt reads
+    // about as bright as its pavements and verges, and barely darkens at grazing incidence.
+    g.road = {0.27F, 0.0F};
+    g.marking = {0.6F, 0.0F};
+    g.sidewalk = {0.3F, 0.0F};
+    g.terrain = {0.31F, 0.05F};
+  }
   g.slope_x = static_cast<float>(rng.uniform(-preset.max_slope, preset.max_slope));
   g.slope_y = static_cast<float>(rng.uniform(-preset.max_slope, preset.max_slope));
   g.curb_height = static_cast<float>(rng.uniform(0.1, 0.18));

@@ -13,6 +13,8 @@
 
 #include "mixsup/sim/rng.hpp"
 
+#include "appearance.hpp"
+
 namespace mixsup::sim {
 namespace {
 
@@ -313,6 +315,9 @@ io::Frame render_frame(const Scene& scene, const SensorConfig& sensor, std::uint
   std::vector<std::int32_t> points_of(scene.objects.size(), 0);
 
   Rng rng(mix_seed(seed, 1));
+  // The kitti appearance's own stream, so that the lambertian worlds keep their draws.
+  const bool kitti_look = scene.appearance == Appearance::kitti;
+  Rng look_rng(mix_seed(seed, 2));
   for (std::size_t j = 0; j < static_cast<std::size_t>(columns); ++j) {
     for (std::size_t b = 0; b < elev.size(); ++b) {
       const Eigen::Vector3f d(ce[b] * ca[j], ce[b] * sa[j], se[b]);
@@ -338,6 +343,8 @@ io::Frame render_frame(const Scene& scene, const SensorConfig& sensor, std::uint
       // Draw for every ray, hit or not, so that the noise of one ray does not depend on others.
       const double u_drop = rng.uniform();
       const double noise = rng.normal();
+      const double u_zero = kitti_look ? look_rng.uniform() : 0.0;
+      const double jitter = kitti_look ? look_rng.normal() : 0.0;
       if (hit < 0 && !(ground.t < max_range)) {
         continue;
       }
@@ -365,7 +372,10 @@ io::Frame render_frame(const Scene& scene, const SensorConfig& sensor, std::uint
         continue;
       }
       const float incidence = std::abs(normal.dot(d));
-      const float intensity = std::clamp(material.reflectivity * incidence, 0.0F, 1.0F);
+      const float intensity =
+          kitti_look
+              ? detail::kitti_intensity(material.reflectivity, incidence, r, cls, u_zero, jitter)
+              : std::clamp(material.reflectivity * incidence, 0.0F, 1.0F);
       frame.points.push_back({r * d.x(), r * d.y(), r * d.z(), intensity});
       frame.instance.push_back(instance);
       frame.point_class.push_back(cls);

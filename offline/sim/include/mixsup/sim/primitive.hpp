@@ -49,6 +49,8 @@ struct Primitive {
 
 // The same primitive after a rigid motion (placing a part built in an object's own frame).
 [[nodiscard]] Primitive transformed(const Primitive& p, const Eigen::Isometry3d& motion);
+// The same primitive under any invertible affine map (a sheared box: a raked windscreen).
+[[nodiscard]] Primitive transformed(const Primitive& p, const Eigen::Affine3d& map);
 
 inline constexpr float kNoHit = std::numeric_limits<float>::infinity();
 

@@ -26,6 +26,11 @@ struct CountRange {
 
 // What a scene is made of. Counts are targets: a placement that finds no free spot in 60 tries
 // is skipped (rare; the tests check the presets reach their ranges).
+// How a surface's reflectivity becomes intensity (README "Appearance"). lambertian: reflectivity
+// x |cos(incidence)|, continuous (the older worlds). kitti: fitted to the real KITTI frames'
+// statistics per group, with their zeros and their quantisation to hundredths.
+enum class Appearance : std::uint8_t { lambertian, kitti };
+
 struct ScenePreset {
   std::string name;
   CountRange cars{8, 14};
@@ -46,6 +51,10 @@ struct ScenePreset {
   // without them is the same as before they existed.
   double variety = 0.0;
   CountRange car_lookalikes{0, 0};
+  // Cars whose front differs from their back (bonnet, raked windscreen, tail lights), so that a
+  // heading's sign can be learnt; false keeps the older worlds' symmetric cars.
+  bool cars_have_a_front = false;
+  Appearance appearance = Appearance::lambertian;
 };
 
 // Valid names, in the order the README lists them.
@@ -102,6 +111,7 @@ struct SceneObject {
 struct Scene {
   std::string preset;
   std::uint64_t seed = 0;
+  Appearance appearance = Appearance::lambertian;
   Ground ground;
   std::vector<Primitive> primitives;
   std::vector<SceneObject> objects;
