@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "mixsup/eval/protocol_file.hpp"
@@ -36,8 +37,19 @@ std::string frame_id(std::size_t i) {
 }
 
 void run_sim(const SimArgs& a) {
-  const sim::ScenePreset preset = sim::preset(a.preset);    // throws naming the valid presets
-  sim::SensorConfig sensor = sim::sensor_preset(a.sensor);  // throws naming the valid ones
+  const sim::ScenePreset preset = sim::preset(a.preset);  // throws naming the valid presets
+  const bool randomized = a.sensor == "randomized";
+  if (randomized && a.mount_height > 0.0F) {
+    throw std::invalid_argument(
+        "--mount-height cannot be combined with --sensor randomized (it draws the height per "
+        "frame)");
+  }
+  sim::SensorConfig sensor;
+  try {
+    sensor = randomized ? sim::randomized_sensor(0) : sim::sensor_preset(a.sensor);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(e.what()) + ", or randomized");
+  }
   if (a.mount_height > 0.0F) {
     sensor.mount_height = a.mount_height;
   }
@@ -54,7 +66,9 @@ void run_sim(const SimArgs& a) {
     // One seed per frame from the run's seed and the frame's index: frame i is the same
     // whether it is written alone or as part of a larger run.
     const std::uint64_t frame_seed = a.seed * 1000003ULL + index;
-    io::Frame frame = sim::simulate_frame(preset, sensor, frame_seed, frame_id(index));
+    io::Frame frame =
+        sim::simulate_frame(preset, randomized ? sim::randomized_sensor(frame_seed) : sensor,
+                            frame_seed, frame_id(index));
     kitti::fill_image_fields(frame);
     kitti::write_frame(a.out, frame);
     points += frame.points.size();
@@ -63,10 +77,10 @@ void run_sim(const SimArgs& a) {
   }
   progress.finish();
   std::printf(
-      "wrote %zu frames of preset '%s' (seed %llu, sensor %s at %.2f m) to %s: %.0f points and "
-      "%.1f objects per frame\n",
+      "wrote %zu frames of preset '%s' (seed %llu, sensor %s, points %.2f m above the road) to "
+      "%s: %.0f points and %.1f objects per frame\n",
       a.frames, a.preset.c_str(), static_cast<unsigned long long>(a.seed), a.sensor.c_str(),
-      static_cast<double>(sensor.mount_height), a.out.c_str(),
+      static_cast<double>(randomized ? sensor.frame_height : sensor.mount_height), a.out.c_str(),
       a.frames > 0 ? static_cast<double>(points) / static_cast<double>(a.frames) : 0.0,
       a.frames > 0 ? static_cast<double>(objects) / static_cast<double>(a.frames) : 0.0);
 }
@@ -94,7 +108,11 @@ void add_sim(CLI::App& app) {
   for (const std::string& name : sim::sensor_preset_names()) {
     sensors += (sensors.empty() ? "" : ", ") + name;
   }
-  cmd->add_option("--sensor", a->sensor, "LiDAR beam pattern: " + sensors)->capture_default_str();
+  cmd->add_option("--sensor", a->sensor,
+                  "LiDAR beam pattern: " + sensors +
+                      ", or randomized (one of hdl64e, hdl32e, os1-128 per frame, mounted "
+                      "1.4-2.1 m high, some beams dead; points in the level frame 1.73 m up)")
+      ->capture_default_str();
   cmd->add_option("--mount-height", a->mount_height,
                   "Sensor height above the road in metres (default: 1.73, KITTI's)")
       ->check(CLI::Range(0.1F, 10.0F));

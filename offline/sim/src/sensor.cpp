@@ -6,6 +6,7 @@
 #include "mixsup/sim/sensor.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -189,6 +190,28 @@ SensorConfig sensor_preset(std::string_view name) {
   throw std::invalid_argument("unknown sensor '" + std::string(name) + "' (valid: " + valid + ")");
 }
 
+SensorConfig randomized_sensor(std::uint64_t seed) {
+  Rng rng(mix_seed(seed, 3));
+  static constexpr std::array<std::string_view, 3> kBases{"hdl64e", "hdl32e", "os1-128"};
+  SensorConfig c = sensor_preset(kBases[static_cast<std::size_t>(rng.uniform_int(0, 2))]);
+  c.mount_height = static_cast<float>(rng.uniform(1.4, 2.1));
+  c.frame_height = 1.73F;
+  const double dead = rng.uniform(0.0, 0.1);
+  std::vector<float> alive;
+  alive.reserve(c.elevation_deg.size());
+  for (const float e : c.elevation_deg) {
+    if (!rng.bernoulli(dead)) {
+      alive.push_back(e);
+    }
+  }
+  if (!alive.empty()) {
+    c.elevation_deg = std::move(alive);
+  }
+  c.range_noise = static_cast<float>(rng.uniform(0.01, 0.04));
+  c.dropout = static_cast<float>(rng.uniform(0.01, 0.05));
+  return c;
+}
+
 void validate(const SensorConfig& c) {
   const auto fail = [](const std::string& what) {
     throw std::invalid_argument("SensorConfig: " + what);
@@ -213,6 +236,9 @@ void validate(const SensorConfig& c) {
   }
   if (!(c.range_noise >= 0.0F) || !std::isfinite(c.range_noise)) {
     fail("range_noise = " + std::to_string(c.range_noise) + " must be finite and >= 0");
+  }
+  if (!(c.frame_height >= 0.0F) || !std::isfinite(c.frame_height)) {
+    fail("frame_height = " + std::to_string(c.frame_height) + " must be finite and >= 0");
   }
   if (!(c.dropout >= 0.0F && c.dropout <= 1.0F)) {
     fail("dropout = " + std::to_string(c.dropout) + " must lie in [0, 1]");
@@ -247,6 +273,9 @@ io::Frame render_frame(const Scene& scene, const SensorConfig& sensor, std::uint
   const auto beams = static_cast<int>(sensor.elevation_deg.size());
   const Eigen::Vector3f origin(0.0F, 0.0F, sensor.mount_height);
   const float max_range = sensor.max_range;
+  // Points and boxes go into the frame frame_height above the road when one is asked for.
+  const float frame_z = sensor.frame_height > 0.0F ? sensor.frame_height : sensor.mount_height;
+  const float z_shift = sensor.mount_height - frame_z;
 
   std::vector<float> elev(static_cast<std::size_t>(beams));
   std::vector<float> ce(elev.size());
@@ -376,7 +405,7 @@ io::Frame render_frame(const Scene& scene, const SensorConfig& sensor, std::uint
           kitti_look
               ? detail::kitti_intensity(material.reflectivity, incidence, r, cls, u_zero, jitter)
               : std::clamp(material.reflectivity * incidence, 0.0F, 1.0F);
-      frame.points.push_back({r * d.x(), r * d.y(), r * d.z(), intensity});
+      frame.points.push_back({r * d.x(), r * d.y(), r * d.z() + z_shift, intensity});
       frame.instance.push_back(instance);
       frame.point_class.push_back(cls);
       if (instance >= 0 && static_cast<std::size_t>(instance) < points_of.size()) {
@@ -421,7 +450,7 @@ io::Frame render_frame(const Scene& scene, const SensorConfig& sensor, std::uint
     io::Object o;
     o.type = obj.type;
     o.box = obj.box;
-    o.box.z -= sensor.mount_height;
+    o.box.z -= frame_z;
     o.instance_id = obj.instance_id;
     const auto idx = static_cast<std::size_t>(obj.instance_id);
     o.num_points = idx < points_of.size() ? points_of[idx] : 0;

@@ -18,9 +18,14 @@ cli_test(unknown_preset "mixsup sim: error: .*no-such-preset" sim --out ${_work}
          no-such-preset)
 cli_test(unknown_sensor "mixsup sim: error: unknown sensor 'no-such'.*vlp16" sim --out
          ${_work}/x --sensor no-such)
-cli_test(sim_vlp16 "sensor vlp16 at 1.95 m" sim --out ${_work}/vlp16 --frames 1 --sensor vlp16
-         --mount-height 1.95)
+cli_test(sim_vlp16 "sensor vlp16, points 1.95 m above the road" sim --out ${_work}/vlp16
+         --frames 1 --sensor vlp16 --mount-height 1.95)
 set_tests_properties(cli.sim_vlp16 PROPERTIES FIXTURES_REQUIRED cli_work)
+cli_test(sim_randomized "sensor randomized, points 1.73 m above the road" sim --out
+         ${_work}/randomized --frames 1 --sensor randomized --preset street)
+set_tests_properties(cli.sim_randomized PROPERTIES FIXTURES_REQUIRED cli_work)
+cli_test(sim_randomized_mount "error: --mount-height cannot be combined with --sensor randomized"
+         sim --out ${_work}/x --sensor randomized --mount-height 1.5)
 cli_test(labels_bad_mode "mixsup labels: error: --mode" labels --data ${_kitti} --out
          ${_work}/bad.json --mode halves)
 cli_test(render_kitti "wrote .*kitti000000.png" render --data ${_kitti} --frame 000000 --ahead

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 #include <numbers>
+#include <set>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
@@ -360,6 +361,51 @@ TEST(SensorPresets, SameSeedSameFrameAndMoreBeamsMorePoints) {
   EXPECT_EQ(std::memcmp(a.points.data(), b.points.data(), a.points.size() * sizeof a.points[0]), 0);
   const io::Frame dense = simulate_frame(p, sensor_preset("os1-128"), 5, "000005");
   EXPECT_GT(dense.points.size(), 4 * a.points.size());
+}
+
+// The randomized sensor: drawn from the seed alone, from the three bases but never vlp16, with
+// its draws in range; on flat ground its returns lie on the level frame's road plane (-1.73 m)
+// whatever the mount, and its steepest live beam lands where the drawn mount puts it.
+TEST(RandomizedSensor, DrawsFromTheSeedAndKeepsTheLevelFrame) {
+  std::set<std::size_t> bases;
+  for (std::uint64_t seed = 0; seed < 30; ++seed) {
+    const SensorConfig s = randomized_sensor(seed);
+    const SensorConfig again = randomized_sensor(seed);
+    EXPECT_EQ(s.elevation_deg, again.elevation_deg);
+    EXPECT_EQ(s.mount_height, again.mount_height);
+    EXPECT_EQ(s.range_noise, again.range_noise);
+    EXPECT_NO_THROW(validate(s));
+    EXPECT_GE(s.mount_height, 1.4F);
+    EXPECT_LE(s.mount_height, 2.1F);
+    EXPECT_EQ(s.frame_height, 1.73F);
+    EXPECT_GE(s.range_noise, 0.01F);
+    EXPECT_LE(s.range_noise, 0.04F);
+    std::size_t base = 0;
+    for (const std::size_t n : {std::size_t{32}, std::size_t{64}, std::size_t{128}}) {
+      base = s.elevation_deg.size() <= n && s.elevation_deg.size() > n * 3 / 4 ? n : base;
+    }
+    ASSERT_NE(base, 0U) << s.elevation_deg.size() << " beams";
+    bases.insert(base);
+  }
+  EXPECT_EQ(bases.size(), 3U);
+  EXPECT_NE(randomized_sensor(1).mount_height, randomized_sensor(2).mount_height);
+
+  for (const std::uint64_t seed : {3ULL, 4ULL, 5ULL}) {
+    SensorConfig s = randomized_sensor(seed);
+    s.range_noise = 0.0F;
+    s.columns = 360;
+    Scene scene;
+    scene.ground.curb_height = 0.0F;
+    const io::Frame f = render_frame(scene, s, 1, "000000");
+    ASSERT_FALSE(f.points.empty());
+    double nearest = 1e9;
+    for (const geometry::Point& p : f.points) {
+      ASSERT_NEAR(p.z, -1.73F, 1e-3) << "mount " << s.mount_height;
+      nearest = std::min(nearest, std::hypot(static_cast<double>(p.x), static_cast<double>(p.y)));
+    }
+    const double steepest = -s.elevation_deg.back() * std::numbers::pi / 180.0;
+    EXPECT_NEAR(nearest, s.mount_height / std::tan(steepest), 0.02) << "mount " << s.mount_height;
+  }
 }
 
 }  // namespace

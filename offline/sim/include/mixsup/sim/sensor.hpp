@@ -35,6 +35,10 @@ struct SensorConfig {
   float max_range = 120.0F;
   float range_noise = 0.02F;  // gaussian sigma along the ray, metres
   float dropout = 0.02F;      // probability to lose any return (materials add their own)
+  // 0: points and boxes in the sensor's frame (the road at z = -mount_height). Otherwise in a
+  // level frame this high above the road: a sensor mounted elsewhere then changes only where
+  // its beams land, as for a model whose node moves points into its own frame.
+  float frame_height = 0.0F;
 };
 
 // Throws std::invalid_argument naming the bad field.
@@ -44,6 +48,11 @@ void validate(const SensorConfig& config);
 // "hdl32e", "vlp16", "os1-128". Throws std::invalid_argument naming the valid names.
 [[nodiscard]] SensorConfig sensor_preset(std::string_view name);
 [[nodiscard]] std::vector<std::string> sensor_preset_names();
+
+// A sensor drawn from the seed (README "Randomized sensor"): the beam table of hdl64e, hdl32e or
+// os1-128 (vlp16 stays unseen), mounted 1.4-2.1 m high, up to 10 % of its beams dead, range
+// noise 1-4 cm and dropout 1-5 %, with points in the level frame 1.73 m above the road.
+[[nodiscard]] SensorConfig randomized_sensor(std::uint64_t seed);
 
 // KITTI's definitions, restated for synthetic objects (offline/sim/README.md):
 // visible fraction = rays that see the object first / rays that would hit it with nothing else
