@@ -4,6 +4,7 @@ mixsup_test(sim_test
     sim/primitive_test.cpp
     sim/scene_test.cpp
     sim/sensor_test.cpp
+    sim/splits_test.cpp
     sim/street_test.cpp
   DEPS mixsup::sim mixsup::geometry mixsup::kitti
   LABELS offline)
@@ -15,3 +16,4 @@ add_subdirectory(render)
 add_subdirectory(cli)
 add_subdirectory(train)
 add_subdirectory(eval)
+add_subdirectory(experiments)

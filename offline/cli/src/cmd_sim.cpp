@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -13,6 +14,7 @@
 #include "mixsup/kitti/image.hpp"
 #include "mixsup/sim/scene.hpp"
 #include "mixsup/sim/sensor.hpp"
+#include "mixsup/sim/splits.hpp"
 
 #include "commands.hpp"
 #include "progress.hpp"
@@ -26,6 +28,7 @@ struct SimArgs {
   std::size_t frames = 10;
   std::uint64_t seed = 0;
   std::size_t first = 0;
+  std::string split;  // empty: --seed
   std::string sensor = "hdl64e";
   float mount_height = 0.0F;  // 0: the sensor preset's
 };
@@ -37,6 +40,15 @@ std::string frame_id(std::size_t i) {
 }
 
 void run_sim(const SimArgs& a) {
+  std::uint64_t seed = a.seed;
+  if (!a.split.empty()) {
+    const std::optional<sim::Split> split = sim::parse_split(a.split);
+    if (!split) {
+      throw std::invalid_argument("unknown split '" + a.split +
+                                  "' (valid: train, validation, test)");
+    }
+    seed = sim::split_seed(*split);
+  }
   const sim::ScenePreset preset = sim::preset(a.preset);  // throws naming the valid presets
   const bool randomized = a.sensor == "randomized";
   if (randomized && a.mount_height > 0.0F) {
@@ -65,10 +77,10 @@ void run_sim(const SimArgs& a) {
     const std::size_t index = a.first + k;
     // One seed per frame from the run's seed and the frame's index: frame i is the same
     // whether it is written alone or as part of a larger run.
-    const std::uint64_t frame_seed = a.seed * 1000003ULL + index;
+    const std::uint64_t seed_of_frame = sim::frame_seed(seed, index);
     io::Frame frame =
-        sim::simulate_frame(preset, randomized ? sim::randomized_sensor(frame_seed) : sensor,
-                            frame_seed, frame_id(index));
+        sim::simulate_frame(preset, randomized ? sim::randomized_sensor(seed_of_frame) : sensor,
+                            seed_of_frame, frame_id(index));
     kitti::fill_image_fields(frame);
     kitti::write_frame(a.out, frame);
     points += frame.points.size();
@@ -79,7 +91,7 @@ void run_sim(const SimArgs& a) {
   std::printf(
       "wrote %zu frames of preset '%s' (seed %llu, sensor %s, points %.2f m above the road) to "
       "%s: %.0f points and %.1f objects per frame\n",
-      a.frames, a.preset.c_str(), static_cast<unsigned long long>(a.seed), a.sensor.c_str(),
+      a.frames, a.preset.c_str(), static_cast<unsigned long long>(seed), a.sensor.c_str(),
       static_cast<double>(randomized ? sensor.frame_height : sensor.mount_height), a.out.c_str(),
       a.frames > 0 ? static_cast<double>(points) / static_cast<double>(a.frames) : 0.0,
       a.frames > 0 ? static_cast<double>(objects) / static_cast<double>(a.frames) : 0.0);
@@ -101,7 +113,11 @@ void add_sim(CLI::App& app) {
   cmd->add_option("--frames", a->frames, "Number of frames")
       ->capture_default_str()
       ->check(CLI::Range(std::size_t{1}, std::size_t{1000000}));
-  cmd->add_option("--seed", a->seed, "Seed of the run")->capture_default_str();
+  auto* seed = cmd->add_option("--seed", a->seed, "Seed of the run")->capture_default_str();
+  cmd->add_option("--split", a->split,
+                  "The split's seed instead of --seed: train (1000), validation (2000) or test "
+                  "(3000); test frames are for final tables only")
+      ->excludes(seed);
   cmd->add_option("--first", a->first, "Index of the first frame (its file name and seed)")
       ->capture_default_str();
   std::string sensors;

@@ -24,6 +24,11 @@ set_tests_properties(cli.sim_vlp16 PROPERTIES FIXTURES_REQUIRED cli_work)
 cli_test(sim_randomized "sensor randomized, points 1.73 m above the road" sim --out
          ${_work}/randomized --frames 1 --sensor randomized --preset street)
 set_tests_properties(cli.sim_randomized PROPERTIES FIXTURES_REQUIRED cli_work)
+cli_test(sim_split_test "preset 'default' \\(seed 3000," sim --out ${_work}/split-test --frames 1
+         --split test)
+set_tests_properties(cli.sim_split_test PROPERTIES FIXTURES_REQUIRED cli_work)
+cli_test(sim_split_unknown "error: unknown split 'tests'" sim --out ${_work}/x --split tests)
+cli_test(sim_split_and_seed "excludes" sim --out ${_work}/x --split train --seed 4)
 cli_test(sim_randomized_mount "error: --mount-height cannot be combined with --sensor randomized"
          sim --out ${_work}/x --sensor randomized --mount-height 1.5)
 cli_test(labels_bad_mode "mixsup labels: error: --mode" labels --data ${_kitti} --out
