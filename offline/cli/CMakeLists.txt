@@ -15,6 +15,7 @@ mixsup_executable(mixsup ROOM offline
     src/cmd_train.cpp
     src/cmd_detect.cpp
     src/cmd_eval.cpp
+    src/cmd_operating_points.cpp
     src/cmd_export.cpp
     src/cmd_compare.cpp
     src/cmd_pseudo.cpp

@@ -15,6 +15,7 @@ mixsup_library(mixsup_eval ROOM offline
     src/devkit_rows.cpp
     src/evaluate.cpp
     src/heading.cpp
+    src/operating_points.cpp
     src/protocol_file.cpp
     src/report.cpp
     src/result_files.cpp

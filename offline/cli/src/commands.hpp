@@ -14,6 +14,7 @@ void add_render(CLI::App& app);
 void add_train(CLI::App& app);
 void add_detect(CLI::App& app);
 void add_eval(CLI::App& app);
+void add_operating_points(CLI::App& app);
 void add_export(CLI::App& app);
 void add_compare(CLI::App& app);
 void add_pseudo(CLI::App& app);

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   mixsup::cli::add_train(app);
   mixsup::cli::add_detect(app);
   mixsup::cli::add_eval(app);
+  mixsup::cli::add_operating_points(app);
   mixsup::cli::add_export(app);
   mixsup::cli::add_compare(app);
   mixsup::cli::add_pseudo(app);

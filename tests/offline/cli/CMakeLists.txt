@@ -29,6 +29,12 @@ cli_test(sim_split_test "preset 'default' \\(seed 3000," sim --out ${_work}/spli
 set_tests_properties(cli.sim_split_test PROPERTIES FIXTURES_REQUIRED cli_work)
 cli_test(sim_split_unknown "error: unknown split 'tests'" sim --out ${_work}/x --split tests)
 cli_test(sim_split_and_seed "excludes" sim --out ${_work}/x --split train --seed 4)
+# The labels as results (no score column: score 1): every valid object found, nothing false.
+cli_test(operating_points_labels
+         "\\| Car \\| 0.50 \\| 3 \\| 3 \\| 0 \\| 100.0 % \\| 100.0 % \\| 0.00 \\|.*\\| Pedestrian \\| 0.30 \\| 2 \\| 2 \\| 0 \\|"
+         operating-points --data ${_kitti} --results ${_kitti}/label_2)
+cli_test(operating_points_bad_score "error: --scores: 'x' is not a number" operating-points
+         --data ${_kitti} --results ${_kitti}/label_2 --scores 0.3,x)
 cli_test(sim_randomized_mount "error: --mount-height cannot be combined with --sensor randomized"
          sim --out ${_work}/x --sensor randomized --mount-height 1.5)
 cli_test(labels_bad_mode "mixsup labels: error: --mode" labels --data ${_kitti} --out

@@ -4,6 +4,7 @@ mixsup_test(eval_test
     devkit_test.cpp
     evaluate_test.cpp
     heading_test.cpp
+    operating_points_test.cpp
     report_test.cpp
     result_files_test.cpp
   DEPS mixsup::eval mixsup::kitti mixsup::geometry
