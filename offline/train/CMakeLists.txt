@@ -24,6 +24,7 @@ mixsup_library(mixsup_train_assign ROOM offline
     assign/src/loss.cpp
     assign/src/object_noise.cpp
     assign/src/sample.cpp
+    assign/src/sensor_augment.cpp
   DEPS mixsup::geometry mixsup::dataset mixsup::labels mixsup::detectors)
 add_library(mixsup::train_assign ALIAS mixsup_train_assign)
 

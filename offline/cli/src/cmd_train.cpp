@@ -161,6 +161,10 @@ void add_train(CLI::App& app) {
   cmd->add_flag("--object-noise", o.augment.object_noise.enabled,
                 "Move and turn every box label with its points a little (SECOND's "
                 "ground-truth noise: N(0, 0.25 m) per BEV axis, U[-9, 9] degrees)");
+  cmd->add_flag("--sensor-augment", o.augment.sensor.enabled,
+                "Augment for other sensors: drop every other elevation ring (30 % of samples), "
+                "scale and jitter intensity and zero some, shift the whole sample up to "
+                "0.25 m in z (boxes with it)");
   cmd->callback([a] { run_train(*a); });
 }
 

@@ -78,6 +78,7 @@ AugmentReport augment(const AugmentConfig& config, const GtDatabase* database, l
   }
   r.transform = draw_global_transform(config.global, rng);
   apply_global_transform(r.transform, sample);
+  r.sensor = apply_sensor_augment(config.sensor, rng, sample);
   return r;
 }
 

@@ -113,6 +113,12 @@ std::string options_fingerprint(const TrainOptions& o) {
   if (o.model.backbone.direction_bins == 2) {
     j["direction_weight"] = o.loss.direction_weight;
   }
+  if (o.augment.sensor.enabled) {  // likewise: older runs resume with their fingerprints
+    const SensorAugmentConfig& s = o.augment.sensor;
+    j["sensor_augment"] = {s.beam_probability,    s.min_bin_deg,         s.max_bin_deg,
+                           s.min_intensity_scale, s.max_intensity_scale, s.intensity_jitter,
+                           s.max_zero_share,      s.max_mount_shift};
+  }
   return j.dump();
 }
 

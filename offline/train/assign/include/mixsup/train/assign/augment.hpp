@@ -10,6 +10,7 @@
 #include "mixsup/train/assign/gt_database.hpp"
 #include "mixsup/train/assign/object_noise.hpp"
 #include "mixsup/train/assign/sample.hpp"
+#include "mixsup/train/assign/sensor_augment.hpp"
 
 namespace mixsup::train {
 
@@ -46,16 +47,19 @@ struct AugmentConfig {
   PasteConfig paste{};
   ObjectNoiseConfig object_noise{};
   GlobalAugmentConfig global{};
+  SensorAugmentConfig sensor{};  // off by default (sensor_augment.hpp)
 };
 
 struct AugmentReport {
   PasteReport paste{};
   ObjectNoiseReport object_noise{};
   GlobalTransform transform{};
+  SensorAugmentReport sensor{};
 };
 
 // Copy-paste (when enabled and database is not null), object noise (when enabled; pasted
-// boxes are box labels by then, so they move too), then the global transform.
+// boxes are box labels by then, so they move too), the global transform, then the sensor
+// augmentation (when enabled).
 AugmentReport augment(const AugmentConfig& config, const GtDatabase* database, labels::Rng& rng,
                       Sample& sample);
 
