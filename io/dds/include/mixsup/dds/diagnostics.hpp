@@ -14,14 +14,6 @@
 
 namespace mixsup::dds {
 
-// diagnostic_msgs/DiagnosticStatus's level constants.
-namespace diagnostic_level {
-inline constexpr std::uint8_t kOk = 0;
-inline constexpr std::uint8_t kWarn = 1;
-inline constexpr std::uint8_t kError = 2;
-inline constexpr std::uint8_t kStale = 3;
-}  // namespace diagnostic_level
-
 // "OK", "WARN", "ERROR", "STALE", or "level N".
 [[nodiscard]] std::string level_name(std::uint8_t level);
 

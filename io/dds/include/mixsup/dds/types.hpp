@@ -54,6 +54,14 @@ inline constexpr std::uint8_t kCylinder = 1;
 inline constexpr std::uint8_t kPolygon = 2;
 }  // namespace shape_type
 
+// diagnostic_msgs/DiagnosticStatus's level constants.
+namespace diagnostic_level {
+inline constexpr std::uint8_t kOk = 0;
+inline constexpr std::uint8_t kWarn = 1;
+inline constexpr std::uint8_t kError = 2;
+inline constexpr std::uint8_t kStale = 3;
+}  // namespace diagnostic_level
+
 using TimeMsg = builtin_interfaces_msg_dds__Time_;
 using HeaderMsg = std_msgs_msg_dds__Header_;
 using PointFieldMsg = sensor_msgs_msg_dds__PointField_;
