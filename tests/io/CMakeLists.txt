@@ -23,9 +23,13 @@ target_include_directories(kitti_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/kitti)
 add_subdirectory(weights)
 
 mixsup_test(model_test
-  SOURCES model/config_json_test.cpp
-  DEPS mixsup::model
+  SOURCES
+    model/config_json_test.cpp
+    model/shipped_weights_test.cpp
+  DEPS mixsup::model mixsup::detectors mixsup::test_golden
   LABELS io)
+target_compile_definitions(model_test PRIVATE
+  MIXSUP_SHIPPED_WEIGHTS="${PROJECT_SOURCE_DIR}/runtime/node/weights/centerpoint_pillar_mixsup.mixsupw")
 if(CycloneDDS_FOUND)
   add_subdirectory(dds)
 endif()

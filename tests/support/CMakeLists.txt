@@ -24,3 +24,10 @@ if(CMAKE_CROSSCOMPILING_EMULATOR)
 endif()
 set_target_properties(mixsup_test_threads PROPERTIES MIXSUP_ROOM tests)
 add_library(mixsup::test_threads ALIAS mixsup_test_threads)
+
+# Exact-bits golden values and the host fingerprint they are recorded with: header only.
+add_library(mixsup_test_golden INTERFACE)
+target_include_directories(mixsup_test_golden INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mixsup_test_golden INTERFACE mixsup::nn)
+set_target_properties(mixsup_test_golden PROPERTIES MIXSUP_ROOM tests)
+add_library(mixsup::test_golden ALIAS mixsup_test_golden)

@@ -15,8 +15,10 @@ mixsup_test(train_graph_test
   SOURCES
     graph/checkpoint_test.cpp
     graph/export_test.cpp
+    graph/golden_test.cpp
     graph/graph_trainer_test.cpp
     graph/toy_task_test.cpp
   DEPS mixsup::train_graph mixsup::train_nn mixsup::nn mixsup::weights mixsup::test_threads
+       mixsup::test_golden
   LABELS offline)
 add_subdirectory(loop)
