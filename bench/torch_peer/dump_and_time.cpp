@@ -23,7 +23,7 @@
 #include "mixsup/detectors/architecture.hpp"
 #include "mixsup/detectors/inference.hpp"
 #include "mixsup/model/detector_file.hpp"
-#include "mixsup/nn/layers.hpp"
+#include "mixsup/nn/op.hpp"
 #include "mixsup/sim/scene.hpp"
 #include "mixsup/sim/sensor.hpp"
 
@@ -178,49 +178,22 @@ json stage_breakdown(const mixsup::model::FrozenDetector& model, const det::Pill
       if (nn::make_view(outputs[i].span(), plans[i].output, out) != nn::Status::ok) {
         throw std::runtime_error("breakdown: bad output view of " + n.name);
       }
-      const nn::ConstTensor in = views[static_cast<std::size_t>(n.inputs[0])];
-      const nn::ConvWeights w{weight[i], bias[i]};
-      const auto t0 = std::chrono::steady_clock::now();
-      nn::Status status = nn::Status::ok;
-      switch (n.op) {
-        case nn::OpKind::input:
-          break;
-        case nn::OpKind::linear:
-          status = nn::linear(in, w, out, scratch.span(), n.options.activation);
-          break;
-        case nn::OpKind::conv2d: {
-          nn::Conv2dParams p = n.conv;
-          p.activation = n.options.activation;
-          status = nn::conv2d(p, in, w, out, scratch.span());
-          break;
-        }
-        case nn::OpKind::conv_transpose2d: {
-          nn::ConvTranspose2dParams p = n.deconv;
-          p.activation = n.options.activation;
-          status = nn::conv_transpose2d(p, in, w, out, scratch.span());
-          break;
-        }
-        case nn::OpKind::relu:
-          status = nn::relu(in, out);
-          break;
-        case nn::OpKind::sigmoid:
-          status = nn::sigmoid(in, out);
-          break;
-        case nn::OpKind::concat: {
-          std::vector<nn::ConstTensor> parts;
-          for (const int k : n.inputs) {
-            parts.push_back(views[static_cast<std::size_t>(k)]);
-          }
-          status = nn::concat_channels(parts, out);
-          break;
-        }
-        case nn::OpKind::pillar_max:
-          status = nn::pillar_max(in, pillar_of_point, out);
-          break;
-        case nn::OpKind::scatter_to_bev:
-          status = nn::scatter_to_bev(in, coords, out);
-          break;
+      std::vector<nn::ConstTensor> parts;
+      for (const int k : n.inputs) {
+        parts.push_back(views[static_cast<std::size_t>(k)]);
       }
+      const nn::GraphInputs graph_inputs{{}, pillar_of_point, coords, stats.pillars, 1};
+      const nn::OpForward args{n,
+                               parts,
+                               nn::ConvWeights{weight[i], bias[i]},
+                               n.options.activation,
+                               graph_inputs,
+                               out,
+                               scratch.span(),
+                               {}};
+      const auto t0 = std::chrono::steady_clock::now();
+      // The runtime's own per-op forward, so the breakdown times what FrozenGraph runs.
+      const nn::Status status = nn::op_def(n.op).forward(args);
       this_run[stage_index[i]] += elapsed_ms(t0);
       if (status != nn::Status::ok) {
         throw std::runtime_error("breakdown: node " + n.name + ": " +

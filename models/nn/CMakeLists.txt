@@ -7,6 +7,15 @@ mixsup_library(mixsup_nn ROOM models
     src/gemm.cpp
     src/graph.cpp
     src/layers.cpp
+    src/ops/activations.cpp
+    src/ops/concat.cpp
+    src/ops/conv2d.cpp
+    src/ops/conv_transpose2d.cpp
+    src/ops/input.cpp
+    src/ops/linear.cpp
+    src/ops/pillar_max.cpp
+    src/ops/registry.cpp
+    src/ops/scatter_to_bev.cpp
     src/pillars.cpp
   DEPS Eigen3::Eigen)
 add_library(mixsup::nn ALIAS mixsup_nn)

@@ -6,9 +6,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "mixsup/nn/conv.hpp"
-#include "mixsup/nn/layers.hpp"
-#include "mixsup/nn/pillars.hpp"
+#include "mixsup/nn/op.hpp"
 
 namespace mixsup::nn {
 
@@ -54,6 +52,7 @@ std::string GraphPlan::to_string() const {
 }
 
 GraphPlan plan_graph(const Graph& graph, const GraphCapacity& capacity) {
+  check_op_registry();
   const std::vector<Node>& nodes = graph.nodes();
   const std::vector<int> inputs = graph.input_ids();
   std::vector<Shape> input_shapes = capacity.input_shapes;
@@ -210,52 +209,19 @@ Status FrozenGraph::run(const GraphInputs& inputs, std::span<float> workspace) n
     if (status != Status::ok) {
       return status;  // a frame above the capacity: its output does not fit the slot
     }
-    const ConstTensor in = views_[static_cast<std::size_t>(n.inputs[0])];
-    const ConvWeights w{weight_[i], bias_[i]};
-    switch (n.op) {
-      case OpKind::input:
-        break;
-      case OpKind::linear:
-        status = linear(in, w, out, scratch, n.options.activation);
-        break;
-      case OpKind::conv2d: {
-        Conv2dParams p = n.conv;
-        p.activation = n.options.activation;
-        status = conv2d(p, in, w, out, scratch);
-        break;
-      }
-      case OpKind::conv_transpose2d: {
-        ConvTranspose2dParams p = n.deconv;
-        p.activation = n.options.activation;
-        status = conv_transpose2d(p, in, w, out, scratch);
-        break;
-      }
-      case OpKind::relu:
-        status = relu(in, out);
-        break;
-      case OpKind::sigmoid:
-        status = sigmoid(in, out);
-        break;
-      case OpKind::concat: {
-        std::array<ConstTensor, 16> parts{};
-        for (std::size_t k = 0; k < n.inputs.size(); ++k) {
-          parts[k] = views_[static_cast<std::size_t>(n.inputs[k])];
-        }
-        status = concat_channels(std::span<const ConstTensor>(parts.data(), n.inputs.size()), out);
-        break;
-      }
-      case OpKind::pillar_max:
-        status = pillar_max(in, inputs.pillar_of_point, out);
-        break;
-      case OpKind::scatter_to_bev: {
-        const auto pillars = static_cast<std::size_t>(in.rows());
-        if (inputs.coords.size() < pillars) {
-          return Status::shape_mismatch;
-        }
-        status = scatter_to_bev(in, inputs.coords.first(pillars), out);
-        break;
-      }
+    std::array<ConstTensor, kMaxOpInputs> parts{};
+    for (std::size_t k = 0; k < n.inputs.size(); ++k) {
+      parts[k] = views_[static_cast<std::size_t>(n.inputs[k])];
     }
+    const OpForward args{n,
+                         std::span<const ConstTensor>(parts.data(), n.inputs.size()),
+                         ConvWeights{weight_[i], bias_[i]},
+                         n.options.activation,
+                         inputs,
+                         out,
+                         scratch,
+                         {}};
+    status = op_def(n.op).forward(args);
     if (status != Status::ok) {
       return status;
     }

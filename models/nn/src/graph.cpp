@@ -5,13 +5,11 @@
 #include <stdexcept>
 #include <utility>
 
-#include "mixsup/nn/layers.hpp"
+#include "mixsup/nn/op.hpp"
 
 namespace mixsup::nn {
 
 namespace {
-
-constexpr std::size_t kMaxConcatInputs = 16;  // what concat_channels takes
 
 std::int64_t dim(std::ptrdiff_t v) {
   return static_cast<std::int64_t>(v);
@@ -147,7 +145,7 @@ int Graph::sigmoid(std::string name, int in) {
 }
 
 int Graph::concat(std::string name, std::vector<int> ins) {
-  if (ins.empty() || ins.size() > kMaxConcatInputs) {
+  if (ins.empty() || ins.size() > kMaxOpInputs) {
     fail(name, "concat takes 1 to 16 inputs, got " + std::to_string(ins.size()));
   }
   std::ptrdiff_t c = 0;
@@ -247,22 +245,9 @@ int Graph::find(std::string_view name) const noexcept {
   return -1;
 }
 
-namespace {
-
-std::vector<std::int64_t> weight_shape(const Node& n, std::ptrdiff_t in_c) {
-  switch (n.op) {
-    case OpKind::linear:
-      return {dim(in_c), dim(n.channels)};
-    case OpKind::conv2d:
-      return {n.conv.kernel, n.conv.kernel, dim(in_c), dim(n.channels)};
-    case OpKind::conv_transpose2d:
-      return {dim(in_c), n.deconv.stride, n.deconv.stride, dim(n.channels)};
-    default:
-      return {};
-  }
+bool Node::has_weights() const noexcept {
+  return op_def(op).weight_shape != nullptr;
 }
-
-}  // namespace
 
 std::vector<ParamSpec> Graph::training_params() const {
   std::vector<ParamSpec> specs;
@@ -271,7 +256,7 @@ std::vector<ParamSpec> Graph::training_params() const {
       continue;
     }
     const std::ptrdiff_t in_c = nodes_[static_cast<std::size_t>(n.inputs[0])].channels;
-    specs.push_back({n.name + ".weight", weight_shape(n, in_c)});
+    specs.push_back({n.name + ".weight", op_def(n.op).weight_shape(n, in_c)});
     if (n.options.bias) {
       specs.push_back({n.name + ".bias", {dim(n.channels)}});
     }
@@ -291,7 +276,7 @@ std::vector<ParamSpec> Graph::frozen_params() const {
       continue;
     }
     const std::ptrdiff_t in_c = nodes_[static_cast<std::size_t>(n.inputs[0])].channels;
-    specs.push_back({n.name + ".weight", weight_shape(n, in_c)});
+    specs.push_back({n.name + ".weight", op_def(n.op).weight_shape(n, in_c)});
     if (n.frozen_bias()) {
       specs.push_back({n.name + ".bias", {dim(n.channels)}});
     }
@@ -308,48 +293,22 @@ Status Graph::plan(std::span<const Shape> input_shapes, std::ptrdiff_t pillars,
   std::size_t next_input = 0;
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
     const Node& n = nodes_[i];
+    std::array<Shape, kMaxOpInputs> shapes{};
+    std::span<const Shape> in(shapes.data(), n.inputs.size());
+    for (std::size_t k = 0; k < n.inputs.size(); ++k) {
+      shapes[k] = out[static_cast<std::size_t>(n.inputs[k])].output;
+    }
     LayerPlan p;
-    const Shape in = n.inputs.empty() ? Shape{} : out[static_cast<std::size_t>(n.inputs[0])].output;
-    switch (n.op) {
-      case OpKind::input:
-        if (next_input >= input_shapes.size()) {
-          p.status = Status::shape_mismatch;
-        } else {
-          p.output = input_shapes[next_input++];
-          if (!p.output.valid()) {
-            p.status = Status::invalid_argument;
-          } else if (p.output.c != n.channels) {
-            p.status = Status::shape_mismatch;
-          }
-        }
-        break;
-      case OpKind::linear:
-        p = plan_linear(in, n.channels);
-        break;
-      case OpKind::conv2d:
-        p = plan_conv2d(n.conv, in, n.channels);
-        break;
-      case OpKind::conv_transpose2d:
-        p = plan_conv_transpose2d(n.deconv, in, n.channels);
-        break;
-      case OpKind::relu:
-      case OpKind::sigmoid:
-        p.output = in;
-        break;
-      case OpKind::concat: {
-        std::array<Shape, kMaxConcatInputs> shapes{};
-        for (std::size_t k = 0; k < n.inputs.size(); ++k) {
-          shapes[k] = out[static_cast<std::size_t>(n.inputs[k])].output;
-        }
-        p = plan_concat_channels(std::span<const Shape>(shapes.data(), n.inputs.size()));
-        break;
+    if (n.op == OpKind::input) {
+      // An input's "input" is the caller's next shape.
+      if (next_input >= input_shapes.size()) {
+        p.status = Status::shape_mismatch;
+      } else {
+        in = input_shapes.subspan(next_input++, 1);
       }
-      case OpKind::pillar_max:
-        p = plan_pillar_max(in, pillars);
-        break;
-      case OpKind::scatter_to_bev:
-        p = plan_scatter_to_bev(in, batch, n.canvas_h, n.canvas_w);
-        break;
+    }
+    if (p.status == Status::ok) {
+      p = op_def(n.op).plan(n, in, pillars, batch);
     }
     out[i] = p;
     if (p.status != Status::ok) {

@@ -63,9 +63,8 @@ struct Node {
   std::ptrdiff_t canvas_w = 0;     // scatter_to_bev
   bool is_output = false;
 
-  [[nodiscard]] bool has_weights() const noexcept {
-    return op == OpKind::linear || op == OpKind::conv2d || op == OpKind::conv_transpose2d;
-  }
+  // Whether its op registers parameter shapes (op.hpp).
+  [[nodiscard]] bool has_weights() const noexcept;
   // The frozen form has a bias when training had one or a batch norm to fold.
   [[nodiscard]] bool frozen_bias() const noexcept { return options.bias || options.batch_norm; }
 };
