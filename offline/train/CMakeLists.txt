@@ -39,9 +39,21 @@ endif()
 mixsup_library(mixsup_train_graph ROOM offline
   INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/graph/include
   SOURCES
+    graph/src/backward.cpp
     graph/src/checkpoint.cpp
+    graph/src/executor.cpp
     graph/src/graph_export.cpp
     graph/src/graph_trainer.cpp
+    graph/src/optimiser.cpp
+    graph/src/ops/activations.cpp
+    graph/src/ops/concat.cpp
+    graph/src/ops/conv2d.cpp
+    graph/src/ops/conv_transpose2d.cpp
+    graph/src/ops/input.cpp
+    graph/src/ops/linear.cpp
+    graph/src/ops/pillar_max.cpp
+    graph/src/ops/registry.cpp
+    graph/src/ops/scatter_to_bev.cpp
   DEPS mixsup::train_nn mixsup::nn mixsup::weights nlohmann_json::nlohmann_json
        Threads::Threads)
 add_library(mixsup::train_graph ALIAS mixsup_train_graph)

@@ -1,0 +1,24 @@
+#include "mixsup/train/backward.hpp"
+#include "mixsup/train/init.hpp"
+
+#include "train_ops.hpp"
+
+namespace mixsup::train::ops {
+
+namespace {
+
+std::size_t fan_in(const nn::Node& /*node*/, std::size_t in_channels) {
+  return fan_in_linear(in_channels);
+}
+
+void backward(const OpBackward& a) {
+  const nn::Tensor gin = a.sink.target(0);
+  linear_backward(a.inputs[0], a.weight, a.grad, gin, a.grad_weight, a.grad_bias);
+  a.sink.commit(0);
+}
+
+}  // namespace
+
+const TrainOpDef kLinear{nn::OpKind::linear, fan_in, backward, false};
+
+}  // namespace mixsup::train::ops
