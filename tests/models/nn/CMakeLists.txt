@@ -3,6 +3,7 @@ mixsup_test(nn_test
     conv_test.cpp
     graph_test.cpp
     layers_test.cpp
+    op_registry_test.cpp
   DEPS mixsup::nn
   LABELS models)
 
