@@ -11,6 +11,14 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # Release means -O3 (CMake's default is -O3 already for GCC; say it so a preset cannot drift).
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
+# A compiler cache makes a warm rebuild (CI on a machine that built before, a branch switch)
+# cost minutes instead of a cold build's tens of minutes. Off: -DMIXSUP_CCACHE=OFF.
+option(MIXSUP_CCACHE "Compile through ccache when it is installed" ON)
+find_program(MIXSUP_CCACHE_PROGRAM ccache)
+if(MIXSUP_CCACHE AND MIXSUP_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${MIXSUP_CCACHE_PROGRAM})
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/toolchain)
 include(flags)
 include(rooms)

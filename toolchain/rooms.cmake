@@ -1,4 +1,4 @@
-# The folder rules of DESIGN.md, enforced by the build: every mixsup library declares its room,
+# The folder rules of docs/design.md ("Rooms"), enforced by the build: every mixsup library declares its room,
 # and a dependency that breaks the direction models <- io <- runtime, models <- io <- offline
 # stops configuration. Headers live under <library>/include, and a target sees only the include
 # folders of what it links, so a wrong #include fails to compile as well.
@@ -33,7 +33,7 @@ function(_mixsup_check_deps target room)
       if(NOT dep_room IN_LIST _mixsup_room_may_use_${room})
         message(FATAL_ERROR
           "${target} (room ${room}) may not depend on ${dep} (room ${dep_room}): "
-          "${room} may use ${_mixsup_room_may_use_${room}} (DESIGN.md, Folders)")
+          "${room} may use ${_mixsup_room_may_use_${room}} (docs/design.md, Rooms)")
       endif()
     elseif(DEFINED _mixsup_room_external_${room} AND NOT dep IN_LIST _mixsup_room_external_${room})
       message(FATAL_ERROR
@@ -83,12 +83,29 @@ function(mixsup_executable name)
   set_target_properties(${name} PROPERTIES MIXSUP_ROOM ${arg_ROOM})
 endfunction()
 
-# mixsup_test(<name> SOURCES ... [DEPS ...] [LABELS ...]): a GoogleTest binary whose tests ctest
-# lists one by one (also under the cross-compiling emulator).
+# mixsup_test(<name> SOURCES ... [DEPS ...] [LABELS ...] [LONG <gtest pattern> ...]): a GoogleTest
+# binary whose tests ctest lists one by one (also under the cross-compiling emulator). The tests
+# that LONG names (gtest filter patterns such as Suite.Name) are labelled `long` instead: too slow
+# under a sanitizer or an emulator, so the asan and aarch64 test presets leave them to
+# `toolchain/test-all --long`; dev runs them always.
 function(mixsup_test name)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "SOURCES;DEPS;LABELS")
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "SOURCES;DEPS;LABELS;LONG")
   mixsup_executable(${name} ROOM tests SOURCES ${arg_SOURCES} DEPS ${arg_DEPS} GTest::gtest_main)
+  if(NOT arg_LONG)
+    gtest_discover_tests(${name}
+      DISCOVERY_TIMEOUT 120
+      PROPERTIES LABELS "${arg_LABELS}" TIMEOUT 600)
+    return()
+  endif()
+  list(JOIN arg_LONG ":" _long)
+  # One label only: the discovery script of CMake 3.25 splits a label list into separate
+  # property arguments.
   gtest_discover_tests(${name}
+    TEST_FILTER "-${_long}"
     DISCOVERY_TIMEOUT 120
     PROPERTIES LABELS "${arg_LABELS}" TIMEOUT 600)
+  gtest_discover_tests(${name}
+    TEST_FILTER "${_long}"
+    DISCOVERY_TIMEOUT 120
+    PROPERTIES LABELS long TIMEOUT 900)
 endfunction()

@@ -19,3 +19,7 @@ mixsup_library(mixsup_nn ROOM models
     src/pillars.cpp
   DEPS Eigen3::Eigen)
 add_library(mixsup::nn ALIAS mixsup_nn)
+# One op, one file: each defines plan() and forward() under the same names in its own anonymous
+# namespace, so the op files stay out of the unity build.
+file(GLOB _nn_op_sources ${CMAKE_CURRENT_SOURCE_DIR}/src/ops/*.cpp)
+set_source_files_properties(${_nn_op_sources} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -57,6 +57,9 @@ mixsup_library(mixsup_train_graph ROOM offline
   DEPS mixsup::train_nn mixsup::nn mixsup::weights nlohmann_json::nlohmann_json
        Threads::Threads)
 add_library(mixsup::train_graph ALIAS mixsup_train_graph)
+# One op, one file (as models/nn): the same names in each file's anonymous namespace.
+file(GLOB _train_op_sources ${CMAKE_CURRENT_SOURCE_DIR}/graph/src/ops/*.cpp)
+set_source_files_properties(${_train_op_sources} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # The detector training loop (issue 5, section 2): training data in memory, batches prepared
 # on 2 threads, MixSup assignment and losses, GraphTrainer steps, checkpoints, export.

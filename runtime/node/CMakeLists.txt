@@ -12,6 +12,9 @@ mixsup_library(mixsup_node ROOM runtime
     src/thread_setup.cpp
   DEPS mixsup::runtime_pipeline mixsup::dds mixsup::model Threads::Threads)
 add_library(mixsup::node ALIAS mixsup_node)
+# Node::Dds holds a type of node.cpp's anonymous namespace, which g++ flags
+# (-Wsubobject-linkage) once the file is included into a unity source.
+set_source_files_properties(src/node.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 mixsup_executable(mixsup-node ROOM runtime
   SOURCES app/main.cpp

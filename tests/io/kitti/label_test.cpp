@@ -15,14 +15,14 @@ namespace mixsup::kitti {
 namespace {
 
 using testing::real_data_dir;
-constexpr double kPi = std::numbers::pi;
+constexpr double kPiD = std::numbers::pi;
 
 io::Calib real_calib(const char* id) {
   return read_calib_file(real_data_dir() / "calib" / (std::string(id) + ".txt")).calib();
 }
 
 double angle_diff(double a, double b) {
-  return std::remainder(a - b, 2.0 * kPi);
+  return std::remainder(a - b, 2.0 * kPiD);
 }
 
 TEST(LabelConversionTest, HandCheckedCase) {
@@ -37,12 +37,12 @@ TEST(LabelConversionTest, HandCheckedCase) {
   EXPECT_EQ(b.l, 3.9F);
   EXPECT_EQ(b.w, 1.6F);
   EXPECT_EQ(b.h, 1.5F);
-  EXPECT_FLOAT_EQ(b.yaw, static_cast<float>(-kPi / 2));
+  EXPECT_FLOAT_EQ(b.yaw, static_cast<float>(-kPiD / 2));
   // rotation_y = -pi/2 heads along camera +z, forward: yaw 0.
-  const CameraBox forward{0.0, 1.0, 5.0, 1.0F, 1.0F, 1.0F, -kPi / 2};
+  const CameraBox forward{0.0, 1.0, 5.0, 1.0F, 1.0F, 1.0F, -kPiD / 2};
   EXPECT_NEAR(camera_to_lidar(forward, c).yaw, 0.0F, 1e-7F);
-  const CameraBox left{0.0, 1.0, 5.0, 1.0F, 1.0F, 1.0F, kPi};  // camera -x = LiDAR +y
-  EXPECT_NEAR(camera_to_lidar(left, c).yaw, static_cast<float>(kPi / 2), 1e-6F);
+  const CameraBox left{0.0, 1.0, 5.0, 1.0F, 1.0F, 1.0F, kPiD};  // camera -x = LiDAR +y
+  EXPECT_NEAR(camera_to_lidar(left, c).yaw, static_cast<float>(kPiD / 2), 1e-6F);
 
   const CameraBox back = lidar_to_camera(b, c);
   EXPECT_NEAR(back.x, 1.0, 1e-6);
@@ -58,7 +58,7 @@ TEST(LabelConversionTest, CameraAndLidarRoundTripWithin1em5OnARealCalib) {
   for (int i = 0; i < 2000; ++i) {
     const geometry::Box b{rng.uniform_f(0, 70),    rng.uniform_f(-40, 40), rng.uniform_f(-3, 1),
                           rng.uniform_f(0.3, 12),  rng.uniform_f(0.3, 3),  rng.uniform_f(0.5, 4),
-                          rng.uniform_f(-kPi, kPi)};
+                          rng.uniform_f(-kPiD, kPiD)};
     const geometry::Box back = camera_to_lidar(lidar_to_camera(b, c), c);
     EXPECT_NEAR(back.x, b.x, 1e-5);
     EXPECT_NEAR(back.y, b.y, 1e-5);
@@ -68,7 +68,7 @@ TEST(LabelConversionTest, CameraAndLidarRoundTripWithin1em5OnARealCalib) {
 
     const CameraBox cam{
         rng.uniform(-30, 30),  rng.uniform(-1, 3), rng.uniform(1, 70), 1.5F, 1.6F, 3.9F,
-        rng.uniform(-kPi, kPi)};
+        rng.uniform(-kPiD, kPiD)};
     const CameraBox cb = lidar_to_camera(camera_to_lidar(cam, c), c);
     EXPECT_NEAR(cb.x, cam.x, 1e-5);
     EXPECT_NEAR(cb.y, cam.y, 1e-5);
@@ -87,7 +87,7 @@ TEST(LabelConversionTest, RealCalibIsNearlyTheAxisPermutation) {
   EXPECT_NEAR(b.x, 8.41 + 0.27, 0.1);
   EXPECT_NEAR(b.y, -1.84, 0.1);
   EXPECT_NEAR(b.z, -1.47 - 0.08 + 1.89 / 2, 0.1);
-  EXPECT_NEAR(b.yaw, -0.01 - kPi / 2, 0.02);
+  EXPECT_NEAR(b.yaw, -0.01 - kPiD / 2, 0.02);
 }
 
 std::vector<io::Object> random_objects(testing::Rng& rng, int n) {
@@ -97,7 +97,7 @@ std::vector<io::Object> random_objects(testing::Rng& rng, int n) {
     o.type = static_cast<io::ObjectType>(rng.bits() % 9U);
     o.truncation = rng.uniform_f(0, 1);
     o.occlusion = static_cast<int>(rng.bits() % 4U);
-    o.alpha = rng.uniform_f(-kPi, kPi);
+    o.alpha = rng.uniform_f(-kPiD, kPiD);
     o.bbox2d = {rng.uniform_f(0, 600), rng.uniform_f(0, 180), rng.uniform_f(600, 1241),
                 rng.uniform_f(180, 374)};
     o.score = rng.uniform_f(0, 1);
@@ -112,7 +112,7 @@ std::vector<io::Object> random_objects(testing::Rng& rng, int n) {
                rng.uniform_f(0.3, 12),
                rng.uniform_f(0.3, 3),
                rng.uniform_f(0.5, 4),
-               geometry::normalize_yaw(rng.uniform_f(-kPi, kPi))};
+               geometry::normalize_yaw(rng.uniform_f(-kPiD, kPiD))};
     }
     objs.push_back(o);
   }

@@ -16,7 +16,7 @@ using testing::nearby_box;
 using testing::random_box;
 using testing::Rng;
 
-constexpr float kPi = std::numbers::pi_v<float>;
+constexpr float kPiF = std::numbers::pi_v<float>;
 
 Box make(float x, float y, float l, float w, float yaw, float z = 0.0F, float h = 1.0F) {
   return Box{x, y, z, l, w, h, yaw};
@@ -93,12 +93,12 @@ TEST(IouTest, ExactlyTouchingBoxesGiveZero) {
   EXPECT_EQ(iou_bev(make(0, 0, 2, 2, 0), make(2, 0, 2, 2, 0)), 0.0F);  // edge
   EXPECT_EQ(iou_bev(make(0, 0, 2, 2, 0), make(2, 2, 2, 2, 0)), 0.0F);  // corner
   // l along y; cos(float(pi / 2)) is not 0, so allow for a rounding sliver.
-  EXPECT_NEAR(iou_bev(make(0, 0, 4, 2, kPi / 2), make(2, 0, 2, 2, 0)), 0.0F, 1e-6F);
+  EXPECT_NEAR(iou_bev(make(0, 0, 4, 2, kPiF / 2), make(2, 0, 2, 2, 0)), 0.0F, 1e-6F);
   EXPECT_EQ(iou_3d(make(0, 0, 2, 2, 0, 0.0F), make(0, 0, 2, 2, 0, 1.0F)), 0.0F);  // faces in z
   EXPECT_EQ(iou_bev_nearest(make(0, 0, 2, 2, 0), make(2, 0, 2, 2, 0)), 0.0F);
   // Rotated: two diamonds sharing an edge. Float corners leave a sliver of rounding at most.
   const float d = std::sqrt(2.0F);
-  EXPECT_NEAR(iou_bev(make(0, 0, 2, 2, kPi / 4), make(d, d, 2, 2, kPi / 4)), 0.0F, 1e-6F);
+  EXPECT_NEAR(iou_bev(make(0, 0, 2, 2, kPiF / 4), make(d, d, 2, 2, kPiF / 4)), 0.0F, 1e-6F);
 }
 
 TEST(IouTest, ContainedBoxGivesAreaRatio) {
@@ -113,12 +113,12 @@ TEST(IouTest, SameCentreRotatedByNinetyDegrees) {
   // A 4 x 2 box and its 90-degree turn share a 2 x 2 square: 4 / (8 + 8 - 4).
   const Box a = make(3, -2, 4, 2, 0.3F);
   Box b = a;
-  b.yaw += kPi / 2;
+  b.yaw += kPiF / 2;
   EXPECT_NEAR(iou_bev(a, b), 1.0F / 3.0F, 1e-6F);
   EXPECT_NEAR(iou_3d(a, b), 1.0F / 3.0F, 1e-6F);
   // A square turned by 45 degrees: an octagon of area 8 (sqrt 2 - 1) for side 2.
   const Box s = make(0, 0, 2, 2, 0);
-  const Box t = make(0, 0, 2, 2, kPi / 4);
+  const Box t = make(0, 0, 2, 2, kPiF / 4);
   const double octagon = 8.0 * (std::sqrt(2.0) - 1.0);
   EXPECT_NEAR(iou_bev(s, t), octagon / (8.0 - octagon), 1e-6);
 }
@@ -134,13 +134,13 @@ TEST(IouTest, PartialOverlapHandWorked) {
 TEST(IouTest, NearestSnapsYawToTheCloserAxis) {
   const Box a = make(0, 0, 4, 2, 0);
   // 80 degrees snaps to 90: the box becomes 2 x 4 and meets a in a 2 x 2 square.
-  EXPECT_NEAR(iou_bev_nearest(a, make(0, 0, 4, 2, 80.0F * kPi / 180.0F)), 4.0F / 12.0F, 1e-6F);
+  EXPECT_NEAR(iou_bev_nearest(a, make(0, 0, 4, 2, 80.0F * kPiF / 180.0F)), 4.0F / 12.0F, 1e-6F);
   // 30 degrees snaps to 0, 170 degrees to 180 (= 0 for a rectangle), -100 to -90.
-  EXPECT_NEAR(iou_bev_nearest(a, make(0, 0, 4, 2, 30.0F * kPi / 180.0F)), 1.0F, 1e-6F);
-  EXPECT_NEAR(iou_bev_nearest(a, make(0, 0, 4, 2, 170.0F * kPi / 180.0F)), 1.0F, 1e-6F);
-  EXPECT_NEAR(iou_bev_nearest(a, make(0, 0, 4, 2, -100.0F * kPi / 180.0F)), 4.0F / 12.0F, 1e-6F);
+  EXPECT_NEAR(iou_bev_nearest(a, make(0, 0, 4, 2, 30.0F * kPiF / 180.0F)), 1.0F, 1e-6F);
+  EXPECT_NEAR(iou_bev_nearest(a, make(0, 0, 4, 2, 170.0F * kPiF / 180.0F)), 1.0F, 1e-6F);
+  EXPECT_NEAR(iou_bev_nearest(a, make(0, 0, 4, 2, -100.0F * kPiF / 180.0F)), 4.0F / 12.0F, 1e-6F);
   // Unlike the rotated IoU, which sees the true 30-degree turn.
-  EXPECT_LT(iou_bev(a, make(0, 0, 4, 2, 30.0F * kPi / 180.0F)), 0.9F);
+  EXPECT_LT(iou_bev(a, make(0, 0, 4, 2, 30.0F * kPiF / 180.0F)), 0.9F);
 }
 
 TEST(IouTest, DegenerateBoxesGiveZeroNotNan) {

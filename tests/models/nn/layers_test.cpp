@@ -18,7 +18,7 @@ namespace {
 
 using testing::Rng;
 
-constexpr double kTolerance = 1e-4;
+constexpr double kLayerTolerance = 1e-4;
 
 TEST(TensorViewTest, ChecksShapeSizeAndAlignment) {
   AlignedBuffer b(64);
@@ -39,17 +39,17 @@ TEST(TensorViewTest, ChecksShapeSizeAndAlignment) {
 }
 
 TEST(LinearTest, MatchesReferenceAcrossRowBlocks) {
-  struct Case {
+  struct LinearCase {
     std::ptrdiff_t rows, in_c, out_c;
     bool bias;
     Activation activation;
   };
-  const std::array<Case, 4> cases{{{37, 9, 64, true, Activation::none},
+  const std::array<LinearCase, 4> cases{{{37, 9, 64, true, Activation::none},
                                    {37, 64, 5, false, Activation::relu},
                                    {5001, 10, 3, true, Activation::relu},  // 3 row blocks
                                    {1, 3, 1, true, Activation::none}}};
   std::uint32_t seed = 100;
-  for (const Case& c : cases) {
+  for (const LinearCase& c : cases) {
     SCOPED_TRACE(c.rows);
     Rng rng(seed++);
     const Shape in_shape = Shape::matrix(c.rows, c.in_c);
@@ -76,7 +76,7 @@ TEST(LinearTest, MatchesReferenceAcrossRowBlocks) {
             c.activation == Activation::relu ? std::max(acc, 0.0) : acc;
       }
     }
-    EXPECT_LT(testing::relative_error(y.span(), want), kTolerance);
+    EXPECT_LT(testing::relative_error(y.span(), want), kLayerTolerance);
   }
 }
 
@@ -130,7 +130,7 @@ void check_batch_norm_train(const BnData& d, float eps, bool in_place) {
   ASSERT_EQ(batch_norm_train(testing::cview(x_copy, d.shape), d.gamma.span(), d.beta.span(), eps,
                              testing::view(out, d.shape), {got_mean, got_var}),
             Status::ok);
-  EXPECT_LT(testing::relative_error(out.span(), want), kTolerance);
+  EXPECT_LT(testing::relative_error(out.span(), want), kLayerTolerance);
   EXPECT_LT(testing::relative_error(got_mean, mean), 1e-6);
   EXPECT_LT(testing::relative_error(got_var, var), 1e-6);
 }

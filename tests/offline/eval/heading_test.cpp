@@ -22,7 +22,7 @@ std::vector<FrameObjects> frames_of(const testing::Scene& s) {
   return f;
 }
 
-EvalResult run(const testing::Scene& s) {
+EvalResult run_heading(const testing::Scene& s) {
   return evaluate(std::span<const std::vector<io::Object>>(s.gt),
                   std::span<const std::vector<io::Object>>(s.det), EvalConfig::synthetic());
 }
@@ -35,7 +35,7 @@ TEST(YawError, WrapsToHalfATurn) {
 }
 
 TEST(Aos, EqualsApWhenEveryHeadingIsRight) {
-  const Curve c = run(testing::grid(io::ObjectType::car, 45))
+  const Curve c = run_heading(testing::grid(io::ObjectType::car, 45))
                       .of(io::ObjectClass::car)
                       .curve(Metric::bev, io::Difficulty::moderate);
   EXPECT_NEAR(c.ap_r40, 100.0, 1e-9);
@@ -49,7 +49,7 @@ TEST(Aos, IsZeroForBoxesTurnedBackwardsWhileApDoesNotMove) {
       d.box.yaw += kPi;
     }
   }
-  const Curve c = run(s).of(io::ObjectClass::car).curve(Metric::bev, io::Difficulty::moderate);
+  const Curve c = run_heading(s).of(io::ObjectClass::car).curve(Metric::bev, io::Difficulty::moderate);
   EXPECT_NEAR(c.ap_r40, 100.0, 1e-9);
   EXPECT_NEAR(c.aos_r40, 0.0, 1e-6);
   // A 90-degree error of a square-footprint object is half similar.
@@ -65,7 +65,7 @@ TEST(Aos, IsZeroForBoxesTurnedBackwardsWhileApDoesNotMove) {
       g.box.w = g.box.l;
     }
   }
-  const Curve p = run(q).of(io::ObjectClass::pedestrian).curve(Metric::bev, io::Difficulty::easy);
+  const Curve p = run_heading(q).of(io::ObjectClass::pedestrian).curve(Metric::bev, io::Difficulty::easy);
   EXPECT_NEAR(p.aos_r40, 0.5 * p.ap_r40, 1e-4);
 }
 

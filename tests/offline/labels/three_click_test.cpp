@@ -96,16 +96,16 @@ TEST(SimulatedAnnotatorTest, MarginAndNoise) {
   Rng rng(3);
   double sum_dx = 0.0;
   double sum_dx2 = 0.0;
-  constexpr int kDraws = 4000;
-  for (int i = 0; i < kDraws; ++i) {
+  constexpr int kClickDraws = 4000;
+  for (int i = 0; i < kClickDraws; ++i) {
     const ThreeClicks c = simulate_clicks(b, {0.2F, 0.05F}, rng);
     // Corners aimed at (+-2.2, +-1.2); the error is the distance from the nearest aim.
     const double dx = std::fabs(c.p1.x) - 2.2;
     sum_dx += dx;
     sum_dx2 += dx * dx;
   }
-  EXPECT_NEAR(sum_dx / kDraws, 0.0, 0.005);
-  EXPECT_NEAR(std::sqrt(sum_dx2 / kDraws), 0.05, 0.005);
+  EXPECT_NEAR(sum_dx / kClickDraws, 0.0, 0.005);
+  EXPECT_NEAR(std::sqrt(sum_dx2 / kClickDraws), 0.05, 0.005);
   Rng a(7);
   Rng b2(7);
   const ThreeClicks x = simulate_clicks(b, {}, a);

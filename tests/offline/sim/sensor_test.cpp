@@ -13,7 +13,7 @@ namespace {
 
 using Eigen::Vector3d;
 
-Eigen::Isometry3d at(double x, double y, double z, double yaw = 0.0) {
+Eigen::Isometry3d pose_at(double x, double y, double z, double yaw = 0.0) {
   Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
   p.linear() = Eigen::AngleAxisd(yaw, Vector3d::UnitZ()).toRotationMatrix();
   p.translation() = Vector3d(x, y, z);
@@ -39,9 +39,9 @@ TEST(SensorTest, SingleBeamSeesAWallTenMetresAhead) {
   Scene scene = empty_scene();
   // World z = 0 is the ground; the sensor sits 1.73 m up, so centre the wall there.
   scene.primitives.push_back(
-      make_box(at(10.2, 0.0, 1.73), {0.4, 2.0, 3.0}, {0.5F, 0.0F}, io::PointClass::building));
+      make_box(pose_at(10.2, 0.0, 1.73), {0.4, 2.0, 3.0}, {0.5F, 0.0F}, io::PointClass::building));
   scene.primitives.push_back(
-      make_box(at(0.0, 7.1, 1.73), {2.0, 0.2, 3.0}, {0.5F, 0.0F}, io::PointClass::fence));
+      make_box(pose_at(0.0, 7.1, 1.73), {2.0, 0.2, 3.0}, {0.5F, 0.0F}, io::PointClass::fence));
   const io::Frame f = render_frame(scene, exact_sensor({0.0F}, 4), 1, "wall");
   ASSERT_EQ(f.points.size(), 2U);  // columns at 0, 90, 180 and 270 degrees: two see a wall
   ASSERT_TRUE(f.has_point_labels());
@@ -60,7 +60,7 @@ TEST(SensorTest, SingleBeamSeesAWallTenMetresAhead) {
 TEST(SensorTest, IntensityFollowsIncidence) {
   Scene scene = empty_scene();
   // A wall turned by 60 degrees: the ray along +x meets it at 60 degrees incidence.
-  scene.primitives.push_back(make_box(at(10.0, 0.0, 1.73, std::numbers::pi / 3.0), {0.2, 6.0, 3.0},
+  scene.primitives.push_back(make_box(pose_at(10.0, 0.0, 1.73, std::numbers::pi / 3.0), {0.2, 6.0, 3.0},
                                       {0.8F, 0.0F}, io::PointClass::building));
   const io::Frame f = render_frame(scene, exact_sensor({0.0F}, 4), 1, "tilted");
   ASSERT_EQ(f.points.size(), 1U);
@@ -136,7 +136,7 @@ TEST(SensorTest, NoiseAndDropoutHaveTheirStatistics) {
   Scene scene = empty_scene();
   // The sensor inside a closed room: every ray meets a wall from inside.
   scene.primitives.push_back(
-      make_box(at(0.0, 0.0, 1.73), {20.0, 20.0, 40.0}, {0.5F, 0.0F}, io::PointClass::building));
+      make_box(pose_at(0.0, 0.0, 1.73), {20.0, 20.0, 40.0}, {0.5F, 0.0F}, io::PointClass::building));
   SensorConfig s = exact_sensor({0.0F}, 20000);
   s.range_noise = 0.05F;
   s.dropout = 0.1F;
@@ -170,7 +170,7 @@ TEST(SensorTest, DifficultyFollowsVisibilityAndRange) {
   // Two boxes of car size: one in the open at 15 m, one at 20 m whose lower 80 % hides
   // behind a wall, one at 45 m in the open, and one hidden completely.
   const auto car = [&](double x, double y) {
-    const Primitive body = make_box(at(x, y, 0.75), {3.9, 1.6, 1.5}, paint, io::PointClass::car);
+    const Primitive body = make_box(pose_at(x, y, 0.75), {3.9, 1.6, 1.5}, paint, io::PointClass::car);
     add_object(scene, io::ObjectType::car, std::span(&body, 1), 0.0);
   };
   car(15.0, 0.0);
@@ -178,9 +178,9 @@ TEST(SensorTest, DifficultyFollowsVisibilityAndRange) {
   car(45.0, -8.0);
   car(-20.0, 0.0);
   scene.primitives.push_back(
-      make_box(at(16.0, 8.0, 0.675), {0.3, 6.0, 1.35}, paint, io::PointClass::building));
+      make_box(pose_at(16.0, 8.0, 0.675), {0.3, 6.0, 1.35}, paint, io::PointClass::building));
   scene.primitives.push_back(
-      make_box(at(-15.0, 0.0, 2.0), {0.3, 6.0, 4.0}, paint, io::PointClass::building));
+      make_box(pose_at(-15.0, 0.0, 2.0), {0.3, 6.0, 4.0}, paint, io::PointClass::building));
   SensorConfig s;
   s.range_noise = 0.0F;
   s.dropout = 0.0F;

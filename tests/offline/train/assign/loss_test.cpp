@@ -59,7 +59,7 @@ struct Scene {
 };
 
 // 2 boxes and 3 clusters on a 12 x 10 map of 1 m cells.
-Scene make_scene() {
+Scene make_loss_scene() {
   Scene s;
   s.cfg.geometry = {0.0F, 0.0F, 1.0F, 12, 10};
   const geometry::Box a{2.5F, 3.5F, 0.0F, 3.0F, 1.5F, 1.5F, 0.2F};
@@ -116,7 +116,7 @@ TEST(FocalLossTest, StableAtSaturatedLogits) {
 }
 
 TEST(FocalLossTest, GradientMatchesFiniteDifferences) {
-  const Scene s = make_scene();
+  const Scene s = make_loss_scene();
   for (const bool clamp : {false, true}) {
     FocalLossConfig cfg;
     cfg.clamp = clamp;
@@ -147,7 +147,7 @@ TEST(FocalLossTest, GeneralAlphaBetaGradient) {
 }
 
 TEST(L1LossTest, GradientMatchesFiniteDifferencesAndLivesOnlyAtBoxPixels) {
-  const Scene s = make_scene();
+  const Scene s = make_loss_scene();
   ASSERT_EQ(s.targets.entries.size(), 2U);
   RegressionLossConfig cfg;
   cfg.weights = {1.0, 1.0, 2.0, 1.0, 1.0, 1.0, 0.5, 0.5};
@@ -177,7 +177,7 @@ TEST(L1LossTest, GradientMatchesFiniteDifferencesAndLivesOnlyAtBoxPixels) {
 }
 
 TEST(L1LossTest, ZeroWeightChannelIsIgnored) {
-  const Scene s = make_scene();
+  const Scene s = make_loss_scene();
   RegressionLossConfig cfg;
   cfg.weights[kZ] = 0.0;
   std::vector<float> pred(s.targets.regression);
@@ -193,7 +193,7 @@ TEST(L1LossTest, ZeroWeightChannelIsIgnored) {
 }
 
 TEST(L1LossTest, HeadingWeightDiscountsTheReversedHeadingOnly) {
-  const Scene s = make_scene();
+  const Scene s = make_loss_scene();
   const RegressionEntry& e = s.targets.entries[0];
   const std::size_t sin_at = e.pixel * kNumRegressionChannels + kSinYaw;
   const std::size_t cos_at = e.pixel * kNumRegressionChannels + kCosYaw;
@@ -220,7 +220,7 @@ TEST(L1LossTest, HeadingWeightDiscountsTheReversedHeadingOnly) {
 }
 
 TEST(L1LossTest, HeadingWeightGradientMatchesFiniteDifferences) {
-  const Scene s = make_scene();
+  const Scene s = make_loss_scene();
   ASSERT_EQ(s.targets.entries.size(), 2U);
   RegressionLossConfig cfg;
   cfg.weights = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.5, 2.0};
@@ -246,7 +246,7 @@ TEST(L1LossTest, HeadingWeightGradientMatchesFiniteDifferences) {
 }
 
 TEST(DirectionLossTest, CrossEntropyOfTheTargetsHalfTurnWithFiniteDifferenceGradient) {
-  const Scene s = make_scene();
+  const Scene s = make_loss_scene();
   ASSERT_EQ(s.targets.entries.size(), 2U);
   const std::size_t pixels = s.targets.mask.size();
   std::vector<float> logits = random_values(pixels * 2, -2.0, 2.0, 11);
@@ -278,7 +278,7 @@ TEST(DirectionLossTest, CrossEntropyOfTheTargetsHalfTurnWithFiniteDifferenceGrad
 }
 
 TEST(CenterLossTest, NormalisersArePeaksAndBoxLabels) {
-  const Scene s = make_scene();
+  const Scene s = make_loss_scene();
   ASSERT_EQ(s.targets.num_peaks, 5U);  // 2 boxes + 3 clusters
   ASSERT_EQ(s.targets.num_box_labels, 2U);
   const std::vector<float> logits = random_values(s.targets.heatmap.size(), -3.0, 3.0, 1);
@@ -329,7 +329,7 @@ TEST(CenterLossTest, NormalisersArePeaksAndBoxLabels) {
 }
 
 TEST(CenterLossTest, GradientsAreThoseOfTheTotal) {
-  const Scene s = make_scene();
+  const Scene s = make_loss_scene();
   const std::vector<float> logits = random_values(s.targets.heatmap.size(), -3.0, 3.0, 3);
   std::vector<float> reg(s.targets.regression);
   for (std::size_t i = 0; i < reg.size(); ++i) {

@@ -19,7 +19,7 @@ using testing::fill_box;
 
 // Two cars 1 m apart side by side, a pedestrian, a cluster 1.5 m in front of the first car and
 // loose points far from everything.
-Sample make_scene() {
+Sample make_noise_scene() {
   Sample s;
   s.frame_id = "n";
   const geometry::Box boxes[] = {
@@ -53,7 +53,7 @@ geometry::Vec3 local(const geometry::Box& b, const geometry::Point& p) {
 }
 
 TEST(ObjectNoiseTest, BoxesMoveWithTheirPointsAndNothingElseMoves) {
-  const Sample base = make_scene();
+  const Sample base = make_noise_scene();
   ObjectNoiseConfig cfg;
   cfg.enabled = true;
   labels::Rng rng(7);
@@ -104,7 +104,7 @@ TEST(ObjectNoiseTest, BoxesMoveWithTheirPointsAndNothingElseMoves) {
 }
 
 TEST(ObjectNoiseTest, ABoxWithNoFreeDrawStaysWhereItIs) {
-  Sample s = make_scene();
+  Sample s = make_noise_scene();
   s.boxes[1].box.y = 4.0F;  // overlaps the first car by 0.8 m: no small move frees either
   const Sample before = s;
   ObjectNoiseConfig cfg;
@@ -126,8 +126,8 @@ TEST(ObjectNoiseTest, ABoxWithNoFreeDrawStaysWhereItIs) {
 TEST(ObjectNoiseTest, TheSameSeedGivesTheSameSample) {
   ObjectNoiseConfig cfg;
   cfg.enabled = true;
-  Sample a = make_scene();
-  Sample b = make_scene();
+  Sample a = make_noise_scene();
+  Sample b = make_noise_scene();
   labels::Rng ra(11);
   labels::Rng rb(11);
   (void)apply_object_noise(cfg, ra, a);
@@ -143,7 +143,7 @@ TEST(ObjectNoiseTest, TheSameSeedGivesTheSameSample) {
 
 TEST(ObjectNoiseTest, RefusesBadConfigAndABadClusterId) {
   labels::Rng rng(1);
-  Sample s = make_scene();
+  Sample s = make_noise_scene();
   ObjectNoiseConfig c;
   c.translation_std = -1.0;
   EXPECT_THROW((void)apply_object_noise(c, rng, s), AssignError);

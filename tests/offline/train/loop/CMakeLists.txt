@@ -4,7 +4,8 @@ mixsup_test(train_loop_test
   SOURCES train_loop_test.cpp
   DEPS mixsup::train_loop mixsup::model mixsup::detectors mixsup::eval mixsup::sim
        mixsup::labels mixsup::test_threads
-  LABELS offline)
+  LABELS offline
+  LONG TrainLoop.OverfitsAFewFramesToAHighAp)
 
 # The trainer's targets against the detector's decoding (size prior, offsets, yaw).
 mixsup_test(prepared_batch_test

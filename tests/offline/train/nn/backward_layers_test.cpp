@@ -20,7 +20,7 @@ using test::ok;
 using test::random_buffer;
 using test::view;
 
-constexpr float kEps = 1e-2F;
+constexpr float kLayerEps = 1e-2F;
 
 TEST(LinearBackward, MatchesFiniteDifferences) {
   const Shape in_s = Shape::matrix(7, 5);
@@ -39,9 +39,9 @@ TEST(LinearBackward, MatchesFiniteDifferences) {
   AlignedBuffer dw(15);
   AlignedBuffer db(3);
   linear_backward(cview(x, in_s), w.span(), cview(r, out_s), view(dx, in_s), dw.span(), db.span());
-  expect_gradient(dx.span(), x.span(), loss, kEps, "dX");
-  expect_gradient(dw.span(), w.span(), loss, kEps, "dW");
-  expect_gradient(db.span(), b.span(), loss, kEps, "db");
+  expect_gradient(dx.span(), x.span(), loss, kLayerEps, "dX");
+  expect_gradient(dw.span(), w.span(), loss, kLayerEps, "dW");
+  expect_gradient(db.span(), b.span(), loss, kLayerEps, "db");
 
   // Parameter gradients accumulate; the input gradient is overwritten.
   const std::vector<float> dw1(dw.span().begin(), dw.span().end());
@@ -77,7 +77,7 @@ TEST(GradientCheck, CatchesATransposedWeightGradient) {
       transposed[o * 5 + i] = dw[i * 3 + o];
     }
   }
-  const std::vector<double> numeric = test::numeric_gradient(w.span(), loss, kEps);
+  const std::vector<double> numeric = test::numeric_gradient(w.span(), loss, kLayerEps);
   EXPECT_LT(test::relative_error(dw.span(), numeric), test::kMaxRelativeError);
   EXPECT_GT(test::relative_error(transposed, numeric), 100.0 * test::kMaxRelativeError);
 }
@@ -120,7 +120,7 @@ TEST(ActivationBackward, ReluMatchesFiniteDifferences) {
   static_cast<void>(loss());
   AlignedBuffer dx(s.size());
   relu_backward(cview(y, s), cview(r, s), view(dx, s));
-  expect_gradient(dx.span(), x.span(), loss, kEps, "relu dX");
+  expect_gradient(dx.span(), x.span(), loss, kLayerEps, "relu dX");
   // In place on the gradient.
   relu_backward(cview(y, s), cview(r, s), view(r, s));
   for (std::size_t i = 0; i < s.size(); ++i) {
@@ -140,7 +140,7 @@ TEST(ActivationBackward, SigmoidMatchesFiniteDifferences) {
   static_cast<void>(loss());
   AlignedBuffer dx(s.size());
   sigmoid_backward(cview(y, s), cview(r, s), view(dx, s));
-  expect_gradient(dx.span(), x.span(), loss, kEps, "sigmoid dX");
+  expect_gradient(dx.span(), x.span(), loss, kLayerEps, "sigmoid dX");
 }
 
 TEST(BatchNormBackward, MatchesFiniteDifferences) {
@@ -164,9 +164,9 @@ TEST(BatchNormBackward, MatchesFiniteDifferences) {
   AlignedBuffer dbeta(5);
   batch_norm_backward(cview(x, s), gamma.span(), mean.span(), var.span(), bn_eps, cview(r, s),
                       view(dx, s), dgamma.span(), dbeta.span());
-  expect_gradient(dx.span(), x.span(), loss, kEps, "bn dX");
-  expect_gradient(dgamma.span(), gamma.span(), loss, kEps, "bn dgamma");
-  expect_gradient(dbeta.span(), beta.span(), loss, kEps, "bn dbeta");
+  expect_gradient(dx.span(), x.span(), loss, kLayerEps, "bn dX");
+  expect_gradient(dgamma.span(), gamma.span(), loss, kLayerEps, "bn dgamma");
+  expect_gradient(dbeta.span(), beta.span(), loss, kLayerEps, "bn dbeta");
 }
 
 TEST(PillarMaxBackward, RoutesToTheArgmaxPoint) {
@@ -201,7 +201,7 @@ TEST(PillarMaxBackward, RoutesToTheArgmaxPoint) {
   static_cast<void>(loss());
   AlignedBuffer dx(pts.size());
   pillar_max_backward(argmax, cview(r, out_s), view(dx, pts));
-  expect_gradient(dx.span(), x.span(), loss, kEps, "pillar max dX");
+  expect_gradient(dx.span(), x.span(), loss, kLayerEps, "pillar max dX");
   for (std::ptrdiff_t ch = 0; ch < kC; ++ch) {
     EXPECT_EQ(dx[static_cast<std::size_t>(6 * kC + ch)], 0.0F);  // dropped point
   }
@@ -224,7 +224,7 @@ TEST(ScatterBackward, GathersAndLetsTheLaterDuplicateWin) {
   };
   AlignedBuffer dx(pil.size());
   scatter_to_bev_backward(coords, cview(r, canvas), view(dx, pil));
-  expect_gradient(dx.span(), x.span(), loss, kEps, "scatter dX");
+  expect_gradient(dx.span(), x.span(), loss, kLayerEps, "scatter dX");
   for (std::size_t ch = 0; ch < 3; ++ch) {
     EXPECT_EQ(dx[3 + ch], 0.0F);  // pillar 1 was overwritten by pillar 5
   }
@@ -259,7 +259,7 @@ TEST(ConcatBackward, SplitsChannels) {
   }
   concat_channels_backward(cview(r, out_s), grads);
   for (std::size_t i = 0; i < shapes.size(); ++i) {
-    expect_gradient(dxs[i].span(), xs[i].span(), loss, kEps, "concat input " + std::to_string(i));
+    expect_gradient(dxs[i].span(), xs[i].span(), loss, kLayerEps, "concat input " + std::to_string(i));
   }
   EXPECT_THROW(concat_channels_backward(cview(r, out_s), std::span(grads).first(2)), TrainError);
 }
