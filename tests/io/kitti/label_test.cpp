@@ -56,8 +56,8 @@ TEST(LabelConversionTest, CameraAndLidarRoundTripWithin1em5OnARealCalib) {
   const io::Calib c = real_calib("000004");
   testing::Rng rng(3);
   for (int i = 0; i < 2000; ++i) {
-    const geometry::Box b{rng.uniform_f(0, 70),    rng.uniform_f(-40, 40), rng.uniform_f(-3, 1),
-                          rng.uniform_f(0.3, 12),  rng.uniform_f(0.3, 3),  rng.uniform_f(0.5, 4),
+    const geometry::Box b{rng.uniform_f(0, 70),      rng.uniform_f(-40, 40), rng.uniform_f(-3, 1),
+                          rng.uniform_f(0.3, 12),    rng.uniform_f(0.3, 3),  rng.uniform_f(0.5, 4),
                           rng.uniform_f(-kPiD, kPiD)};
     const geometry::Box back = camera_to_lidar(lidar_to_camera(b, c), c);
     EXPECT_NEAR(back.x, b.x, 1e-5);
@@ -67,7 +67,7 @@ TEST(LabelConversionTest, CameraAndLidarRoundTripWithin1em5OnARealCalib) {
     EXPECT_EQ(back.l, b.l);
 
     const CameraBox cam{
-        rng.uniform(-30, 30),  rng.uniform(-1, 3), rng.uniform(1, 70), 1.5F, 1.6F, 3.9F,
+        rng.uniform(-30, 30),    rng.uniform(-1, 3), rng.uniform(1, 70), 1.5F, 1.6F, 3.9F,
         rng.uniform(-kPiD, kPiD)};
     const CameraBox cb = lidar_to_camera(camera_to_lidar(cam, c), c);
     EXPECT_NEAR(cb.x, cam.x, 1e-5);

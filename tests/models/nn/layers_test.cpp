@@ -45,9 +45,9 @@ TEST(LinearTest, MatchesReferenceAcrossRowBlocks) {
     Activation activation;
   };
   const std::array<LinearCase, 4> cases{{{37, 9, 64, true, Activation::none},
-                                   {37, 64, 5, false, Activation::relu},
-                                   {5001, 10, 3, true, Activation::relu},  // 3 row blocks
-                                   {1, 3, 1, true, Activation::none}}};
+                                         {37, 64, 5, false, Activation::relu},
+                                         {5001, 10, 3, true, Activation::relu},  // 3 row blocks
+                                         {1, 3, 1, true, Activation::none}}};
   std::uint32_t seed = 100;
   for (const LinearCase& c : cases) {
     SCOPED_TRACE(c.rows);

@@ -49,7 +49,8 @@ TEST(Aos, IsZeroForBoxesTurnedBackwardsWhileApDoesNotMove) {
       d.box.yaw += kPi;
     }
   }
-  const Curve c = run_heading(s).of(io::ObjectClass::car).curve(Metric::bev, io::Difficulty::moderate);
+  const Curve c =
+      run_heading(s).of(io::ObjectClass::car).curve(Metric::bev, io::Difficulty::moderate);
   EXPECT_NEAR(c.ap_r40, 100.0, 1e-9);
   EXPECT_NEAR(c.aos_r40, 0.0, 1e-6);
   // A 90-degree error of a square-footprint object is half similar.
@@ -65,7 +66,8 @@ TEST(Aos, IsZeroForBoxesTurnedBackwardsWhileApDoesNotMove) {
       g.box.w = g.box.l;
     }
   }
-  const Curve p = run_heading(q).of(io::ObjectClass::pedestrian).curve(Metric::bev, io::Difficulty::easy);
+  const Curve p =
+      run_heading(q).of(io::ObjectClass::pedestrian).curve(Metric::bev, io::Difficulty::easy);
   EXPECT_NEAR(p.aos_r40, 0.5 * p.ap_r40, 1e-4);
 }
 

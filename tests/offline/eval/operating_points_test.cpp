@@ -9,7 +9,7 @@ namespace mixsup::eval {
 namespace {
 
 io::Object op_object(io::ObjectType type, float x, float y, float score = 1.0F,
-                  io::Difficulty difficulty = io::Difficulty::moderate) {
+                     io::Difficulty difficulty = io::Difficulty::moderate) {
   io::Object o;
   o.type = type;
   o.box = {x, y, -1.0F, 4.0F, 1.6F, 1.5F, 0.0F};
@@ -23,12 +23,13 @@ TEST(OperatingPointsTest, CountsMatchesMissesIgnoredAndFalsePositivesPerThreshol
   const std::vector<io::Object> truth{op_object(T::car, 10, 0), op_object(T::car, 20, 5),
                                       op_object(T::van, 30, -5),
                                       op_object(T::car, 40, 0, 1.0F, io::Difficulty::unknown)};
-  const std::vector<io::Object> dets{op_object(T::car, 10.2F, 0, 0.9F),   // the first car
-                                     op_object(T::car, 30, -5, 0.8F),     // the van: ignored
-                                     op_object(T::car, 40, 0.1F, 0.6F),   // the unknown car: ignored
-                                     op_object(T::car, 0, 15, 0.4F),      // nothing there
-                                     op_object(T::car, 10, 0.1F, 0.35F),  // the first car again: taken
-                                     op_object(T::pedestrian, 20, 5, 0.7F)};
+  const std::vector<io::Object> dets{
+      op_object(T::car, 10.2F, 0, 0.9F),   // the first car
+      op_object(T::car, 30, -5, 0.8F),     // the van: ignored
+      op_object(T::car, 40, 0.1F, 0.6F),   // the unknown car: ignored
+      op_object(T::car, 0, 15, 0.4F),      // nothing there
+      op_object(T::car, 10, 0.1F, 0.35F),  // the first car again: taken
+      op_object(T::pedestrian, 20, 5, 0.7F)};
   const std::vector<FrameObjects> frames{{truth, dets}};
   const OperatingPoints p = operating_points(frames, {{0.3F, 0.5F}, 0.5F});
   const ClassAtScore& car_low = p.at[0][0];

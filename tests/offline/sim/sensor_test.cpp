@@ -60,8 +60,8 @@ TEST(SensorTest, SingleBeamSeesAWallTenMetresAhead) {
 TEST(SensorTest, IntensityFollowsIncidence) {
   Scene scene = empty_scene();
   // A wall turned by 60 degrees: the ray along +x meets it at 60 degrees incidence.
-  scene.primitives.push_back(make_box(pose_at(10.0, 0.0, 1.73, std::numbers::pi / 3.0), {0.2, 6.0, 3.0},
-                                      {0.8F, 0.0F}, io::PointClass::building));
+  scene.primitives.push_back(make_box(pose_at(10.0, 0.0, 1.73, std::numbers::pi / 3.0),
+                                      {0.2, 6.0, 3.0}, {0.8F, 0.0F}, io::PointClass::building));
   const io::Frame f = render_frame(scene, exact_sensor({0.0F}, 4), 1, "tilted");
   ASSERT_EQ(f.points.size(), 1U);
   EXPECT_NEAR(f.points[0].intensity, 0.8F * 0.5F, 1e-4F);
@@ -135,8 +135,8 @@ TEST(SensorTest, CurbFaceAndSidewalkAreRaised) {
 TEST(SensorTest, NoiseAndDropoutHaveTheirStatistics) {
   Scene scene = empty_scene();
   // The sensor inside a closed room: every ray meets a wall from inside.
-  scene.primitives.push_back(
-      make_box(pose_at(0.0, 0.0, 1.73), {20.0, 20.0, 40.0}, {0.5F, 0.0F}, io::PointClass::building));
+  scene.primitives.push_back(make_box(pose_at(0.0, 0.0, 1.73), {20.0, 20.0, 40.0}, {0.5F, 0.0F},
+                                      io::PointClass::building));
   SensorConfig s = exact_sensor({0.0F}, 20000);
   s.range_noise = 0.05F;
   s.dropout = 0.1F;
@@ -170,7 +170,8 @@ TEST(SensorTest, DifficultyFollowsVisibilityAndRange) {
   // Two boxes of car size: one in the open at 15 m, one at 20 m whose lower 80 % hides
   // behind a wall, one at 45 m in the open, and one hidden completely.
   const auto car = [&](double x, double y) {
-    const Primitive body = make_box(pose_at(x, y, 0.75), {3.9, 1.6, 1.5}, paint, io::PointClass::car);
+    const Primitive body =
+        make_box(pose_at(x, y, 0.75), {3.9, 1.6, 1.5}, paint, io::PointClass::car);
     add_object(scene, io::ObjectType::car, std::span(&body, 1), 0.0);
   };
   car(15.0, 0.0);

@@ -259,7 +259,8 @@ TEST(ConcatBackward, SplitsChannels) {
   }
   concat_channels_backward(cview(r, out_s), grads);
   for (std::size_t i = 0; i < shapes.size(); ++i) {
-    expect_gradient(dxs[i].span(), xs[i].span(), loss, kLayerEps, "concat input " + std::to_string(i));
+    expect_gradient(dxs[i].span(), xs[i].span(), loss, kLayerEps,
+                    "concat input " + std::to_string(i));
   }
   EXPECT_THROW(concat_channels_backward(cview(r, out_s), std::span(grads).first(2)), TrainError);
 }
