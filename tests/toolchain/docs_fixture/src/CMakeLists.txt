@@ -1,0 +1,1 @@
+mixsup_executable(fixture_tool ROOM offline SOURCES present.cpp)
