@@ -1,9 +1,9 @@
-// GFLOP/s of every convolution shape of the default CenterPoint-pillar detector (ANCHORS.md: 3
-// blocks of 32/64/128 channels on a 256 x 256 canvas with stride-2 downsampling, 3 upsamplers,
-// a shared 3x3 head and 5 two-conv heads at full resolution), each next to a plain Eigen GEMM
-// of the size of its im2col product (M = out_c, K = k*k*in_c, N = output pixels; for the
-// transposed convolutions M = s*s*out_c, K = in_c, N = input pixels), one thread; then the
-// same with 2 threads, each taking half of the output rows (convolution) or half of the
+// GFLOP/s of every convolution shape of the default CenterPoint-pillar detector (docs/design.md,
+// "Facts the design rests on": 3 blocks of 32/64/128 channels on a 256 x 256 canvas with stride-2
+// downsampling, 3 upsamplers, a shared 3x3 head and 5 two-conv heads at full resolution), each next
+// to a plain Eigen GEMM of the size of its im2col product (M = out_c, K = k*k*in_c, N = output
+// pixels; for the transposed convolutions M = s*s*out_c, K = in_c, N = input pixels), one thread;
+// then the same with 2 threads, each taking half of the output rows (convolution) or half of the
 // columns (GEMM) on its own std::thread. Ends with a table of the ratio conv / GEMM.
 
 #include <algorithm>

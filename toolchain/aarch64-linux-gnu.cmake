@@ -15,7 +15,7 @@ set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)
 set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE BOTH)
 set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE BOTH)
 
-# Name the target CPU explicitly (DESIGN.md: portable and cross builds say what they target).
+# Name the target CPU explicitly (docs/design.md, "Facts the design rests on": portable and cross builds say what they target).
 # armv8.2-a covers Cortex-A76/A78AE and Neoverse N1, the usual in-vehicle application cores.
 set(MIXSUP_AARCH64_ARCH "armv8.2-a" CACHE STRING "-march for the aarch64 cross build")
 set(CMAKE_C_FLAGS_INIT "-march=${MIXSUP_AARCH64_ARCH}")

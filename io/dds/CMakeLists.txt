@@ -1,4 +1,4 @@
-# The DDS layer (DESIGN.md "DDS wire"): ROS 2 compatible IDL, RAII wrappers of Cyclone DDS's
+# The DDS layer (docs/design.md "Contracts": DDS wire): ROS 2 compatible IDL, RAII wrappers of Cyclone DDS's
 # participant / topic / writer / reader, and the allocation-free conversions between the wire
 # messages and mixsup's points and detections. See README.md.
 

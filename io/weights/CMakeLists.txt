@@ -1,4 +1,4 @@
-# The frozen-weights file (DESIGN.md "Frozen weights"): writer, validating reader (mmap with a
+# The frozen-weights file (docs/design.md "Contracts": Frozen weights): writer, validating reader (mmap with a
 # read fallback) and batch-norm folding at export. Layout: README.md.
 if(NOT TARGET nlohmann_json::nlohmann_json)
   find_package(nlohmann_json 3 REQUIRED)

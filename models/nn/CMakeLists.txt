@@ -1,4 +1,4 @@
-# Tensor views and the one forward of every layer (DESIGN.md "One forward"): the trainer and
+# Tensor views and the one forward of every layer (docs/design.md "Contracts": One forward): the trainer and
 # the runtime both call these kernels on memory they own.
 mixsup_library(mixsup_nn ROOM models
   SOURCES

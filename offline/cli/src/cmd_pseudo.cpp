@@ -1,4 +1,4 @@
-// mixsup pseudo: self-training's label step (METHOD.md section 6). A detector trained on a
+// mixsup pseudo: self-training's label step (docs/method.md section 6). A detector trained on a
 // mixed-grained label set has detected on the training frames (mixsup detect); where a
 // confident prediction matches a cluster label of its class, the cluster becomes a pseudo box.
 // The new label set trains the next detector. Where the data set has true boxes (synthetic

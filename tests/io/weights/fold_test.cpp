@@ -1,6 +1,6 @@
 // Export folds batch norm into the layer before it: the folded layer's forward must equal the
-// layer's forward followed by inference batch norm (DESIGN.md "Frozen weights"), using the one
-// forward of models/nn, also after a trip through the weights file.
+// layer's forward followed by inference batch norm (docs/design.md "Contracts": Frozen weights),
+// using the one forward of models/nn, also after a trip through the weights file.
 
 #include "mixsup/weights/fold.hpp"
 

@@ -1,7 +1,8 @@
 #pragma once
 // The data model every producer and consumer of LiDAR frames shares: the simulator writes it,
 // the KITTI reader fills it, labels, training and evaluation read it. Boxes are in the LiDAR
-// frame (DESIGN.md contract); KITTI's camera-frame fields are kept beside them for evaluation.
+// frame (docs/design.md "Contracts"); KITTI's camera-frame fields are kept beside them for
+// evaluation.
 
 #include <array>
 #include <cstdint>

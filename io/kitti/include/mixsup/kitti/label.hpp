@@ -2,7 +2,7 @@
 // label_2/*.txt rows and their boxes in the LiDAR frame. A row is
 //   type truncated occluded alpha left top right bottom h w l x y z rotation_y [score]
 // with (x, y, z) the bottom centre of the box in the rectified camera frame. In the LiDAR frame
-// (DESIGN.md contract):
+// (docs/design.md "Contracts"):
 //   centre = rect_to_velo(x, y, z) + (0, 0, h / 2),  (l, w, h) unchanged,
 //   yaw    = normalize_yaw(-rotation_y - pi / 2).
 

@@ -89,7 +89,7 @@ struct Decode {
   // The size channels are log(size / prior of the detected class): the regression is shared
   // by all classes, and with a prior its zero output is a plausible box of each class rather
   // than one size for all (cyclists came out 0.19 m short with shared log sizes). The targets
-  // are still METHOD.md's log(l, w, h), shifted by a per-class constant.
+  // are still docs/method.md's log(l, w, h) (section 3), shifted by a per-class constant.
   SizePrior size_prior = kKittiSizePrior;
 };
 

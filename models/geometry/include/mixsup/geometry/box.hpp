@@ -1,7 +1,7 @@
 #pragma once
-// The box contract of DESIGN.md: LiDAR frame (x forward, y left, z up, metres); (x, y, z) is
-// the geometric centre; l lies along the heading, w across it; yaw turns counter-clockwise
-// from +x about +z.
+// The box contract of docs/design.md ("Contracts"): LiDAR frame (x forward, y left, z up, metres);
+// (x, y, z) is the geometric centre; l lies along the heading, w across it; yaw turns
+// counter-clockwise from +x about +z.
 
 #include <array>
 #include <cstddef>

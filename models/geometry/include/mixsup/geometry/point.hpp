@@ -2,7 +2,7 @@
 
 namespace mixsup::geometry {
 
-// The point contract of DESIGN.md: float32 x, y, z, intensity, 16 bytes.
+// The point contract of docs/design.md ("Contracts"): float32 x, y, z, intensity, 16 bytes.
 struct Point {
   float x;
   float y;

@@ -1,5 +1,5 @@
 #pragma once
-// Box and cluster labels (METHOD.md section 2).
+// Box and cluster labels (docs/method.md section 2).
 
 #include <cstdint>
 #include <span>

@@ -1,6 +1,6 @@
 #pragma once
 // A mixed-grained label set: per frame, box labels for some objects and cluster labels for
-// others, made from ground truth by a budget and a coarse-label noise (METHOD.md section 2).
+// others, made from ground truth by a budget and a coarse-label noise (docs/method.md section 2).
 
 #include <array>
 #include <cstdint>

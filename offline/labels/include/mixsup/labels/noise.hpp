@@ -1,5 +1,5 @@
 #pragma once
-// Simulated coarse labels (METHOD.md section 2): perturb the true box, take the points inside.
+// Simulated coarse labels (docs/method.md section 2): perturb the true box, take the points inside.
 // noise 0: enlarge each dimension by an independent factor from U[1.0, 1.1), centre and yaw kept
 //          (the authors' training setting);
 // noise 1: shift the centre by U[-0.1, 0.1] m per axis, enlarge each dimension U[1.0, 1.5);

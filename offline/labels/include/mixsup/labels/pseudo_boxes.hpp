@@ -1,5 +1,5 @@
 #pragma once
-// Self-training's label step (METHOD.md section 6): where a confident prediction of a trained
+// Self-training's label step (docs/method.md section 6): where a confident prediction of a trained
 // detector matches a cluster label of its class, the cluster becomes a pseudo box with the
 // prediction's geometry. Human box labels are never touched; the object stays paid for as a
 // cluster (annotation_cost counts a pseudo box at the cluster's 0.14).
@@ -16,7 +16,7 @@
 namespace mixsup::labels {
 
 struct PseudoBoxConfig {
-  float min_score = 0.7F;  // METHOD.md section 6
+  float min_score = 0.7F;  // docs/method.md section 6
   // A prediction matches a cluster when at least this share of the cluster's points lies in
   // the predicted box in BEV (a cluster holds ground below its object, so height is not asked).
   float min_point_share = 0.5F;

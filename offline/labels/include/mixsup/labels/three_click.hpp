@@ -1,5 +1,5 @@
 #pragma once
-// The three-click protocol (METHOD.md section 2): three coarse clicks in bird's-eye view are
+// The three-click protocol (docs/method.md section 2): three coarse clicks in bird's-eye view are
 // three corners of a parallelogram, p1 the corner the other two share (edges p1->p0 and
 // p1->p2); the points inside it, at any height, form the cluster.
 

@@ -6,7 +6,8 @@
 namespace mixsup::runtime {
 
 // The runtime reports every failure as a value: after start-up it never throws and never aborts
-// (DESIGN.md, Errors). Start-up code returns the same values so a host can print one message.
+// (docs/design.md, "Contracts": Errors). Start-up code returns the same values so a host can print
+// one message.
 enum class Status : std::uint8_t {
   ok,
   invalid_argument,   // zero size, alignment not a power of two, capacity not a power of two

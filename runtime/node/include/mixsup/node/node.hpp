@@ -9,7 +9,8 @@
 //   host    (the caller of run()) a status line and the status topic every period
 //
 // Every DDS call stays on the reader, writer and host threads: Cyclone allocates and locks
-// inside take and write (DESIGN.md), the worker sees only the pools and the arena.
+// inside take and write (docs/design.md, "One frame, from DDS to detections"), the worker sees only
+// the pools and the arena.
 
 #include <array>
 #include <atomic>

@@ -1,5 +1,5 @@
 #pragma once
-// MixSup's center-based label assignment for a CenterPoint head (METHOD.md section 3): every
+// MixSup's center-based label assignment for a CenterPoint head (docs/method.md section 3): every
 // object's heatmap peak at its cluster centre, regression only from box labels, read at that
 // pixel.
 
@@ -17,7 +17,7 @@ namespace mixsup::train {
 
 struct AssignConfig {
   HeadGeometry geometry{};
-  // Gaussian radius floor in pixels, indexed by io::ObjectClass (METHOD.md: 3, 2, 2). Cluster
+  // Gaussian radius floor in pixels, indexed by io::ObjectClass (docs/method.md: 3, 2, 2). Cluster
   // labels use exactly this radius.
   std::array<std::int32_t, io::kNumObjectClasses> min_radius = {3, 2, 2};
   double min_overlap = 0.1;  // CornerNet's IoU for the box-label radius (CenterPoint: 0.1)

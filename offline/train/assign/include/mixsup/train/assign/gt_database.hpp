@@ -1,7 +1,7 @@
 #pragma once
-// Copy-paste augmentation (GT sampling) with MixSup's rules (METHOD.md section 2): the database
-// holds box labels only, a pasted object becomes a box label, and a paste is rejected if it
-// overlaps a box label (or an earlier paste) in BEV or touches any cluster's circle.
+// Copy-paste augmentation (GT sampling) with MixSup's rules (docs/method.md section 2): the
+// database holds box labels only, a pasted object becomes a box label, and a paste is rejected if
+// it overlaps a box label (or an earlier paste) in BEV or touches any cluster's circle.
 //
 // Objects are pasted at the pose they had in their source frame, as CenterPoint's db sampler
 // does (the points then keep a plausible viewpoint); the database is built in memory from the

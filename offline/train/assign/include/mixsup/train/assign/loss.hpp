@@ -1,5 +1,5 @@
 #pragma once
-// The CenterPoint losses with MixSup's normalisers (METHOD.md section 3), with their gradients
+// The CenterPoint losses with MixSup's normalisers (docs/method.md section 3), with their gradients
 // with respect to the head's outputs, for the trainer's backward.
 //
 // Focal loss (CenterNet, alpha 2, beta 4) on logits x, p = sigmoid(x), target g:

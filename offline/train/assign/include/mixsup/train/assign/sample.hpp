@@ -45,7 +45,7 @@ struct Sample {
 void refresh_cluster_centres(Sample& sample);
 
 // Per axis, the midpoint of the min and max over the sample's points inside box (3D, closed):
-// the "cluster centre" of a box label (METHOD.md section 3). The box centre when no point is
+// the "cluster centre" of a box label (docs/method.md section 3). The box centre when no point is
 // inside.
 [[nodiscard]] geometry::Vec3 box_cluster_centre(std::span<const geometry::Point> points,
                                                 const geometry::Box& box);
