@@ -7,7 +7,17 @@ endif()
 
 set(_weights ${PROJECT_SOURCE_DIR}/runtime/node/weights/centerpoint_pillar_mixsup.mixsupw)
 set(_cyclone file://${PROJECT_SOURCE_DIR}/runtime/node/config/cyclonedds-loopback.xml)
-set(_domain 61)
+# Ten domain ids in a row per build tree, the block picked by a hash of the build folder: two
+# build trees testing at once on one host (a developer beside CI, two presets) rarely share one.
+# Blocks avoid 0 (ROS 2's default) and 100-199 (the loopback tests pick theirs by pid there).
+string(SHA1 _tree_hash "${PROJECT_BINARY_DIR}")
+string(SUBSTRING "${_tree_hash}" 0 6 _tree_hash)
+math(EXPR _block "0x${_tree_hash} % 12")
+if(_block LESS 9)
+  math(EXPR _domain "10 + 10 * ${_block}")
+else()
+  math(EXPR _domain "200 + 10 * (${_block} - 9)")
+endif()
 # Sanitized builds run the network several times slower: there the rate test checks the
 # accounting (received = published - counted drops) but not drops = 0.
 set(_sanitized 0)
