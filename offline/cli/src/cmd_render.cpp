@@ -12,6 +12,7 @@
 #include "mixsup/kitti/dataset.hpp"
 #include "mixsup/kitti/label.hpp"
 #include "mixsup/labels/label_set_file.hpp"
+#include "mixsup/model/detector_file.hpp"
 #include "mixsup/render/bev.hpp"
 
 #include "commands.hpp"
@@ -29,6 +30,8 @@ struct RenderArgs {
   float range = 60.0F;
   bool ahead_only = false;
   float ppm = 10.0F;
+  std::string grid_of;
+  bool no_legend = false;
 };
 
 render::Colouring parse_colouring(const std::string& s) {
@@ -52,6 +55,8 @@ void run_render(const RenderArgs& a) {
   view.y_min = -a.range;
   view.y_max = a.range;
   view.pixels_per_metre = a.ppm;
+  view.legend = !a.no_legend;
+  view.scale_bar = !a.no_legend;
 
   std::vector<io::Object> boxes;
   std::vector<render::ClusterOverlay> clusters;
@@ -89,6 +94,14 @@ void run_render(const RenderArgs& a) {
     predicted = kitti::read_label_file(file, frame.calib.value_or(io::Calib{}));
     overlays.predictions = predicted;
   }
+  if (!a.grid_of.empty()) {
+    model::FrozenDetector model;
+    if (const weights::Error e = model::load_frozen_detector(a.grid_of, model); !e.ok()) {
+      throw std::runtime_error("--grid-of: " + e.message());
+    }
+    const detectors::PillarGrid& g = model.config.grid;
+    overlays.detector_grid = render::Region{g.x_min, g.x_max, g.y_min, g.y_max};
+  }
   const render::Colouring colouring = parse_colouring(a.colour);
   if (colouring == render::Colouring::by_class && !frame.has_point_labels()) {
     std::fprintf(stderr, "mixsup render: frame %s has no point labels; colouring by intensity\n",
@@ -122,7 +135,7 @@ void add_render(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--predictions", a->predictions,
                   "Folder of KITTI result files (mixsup detect): draws this frame's detections "
-                  "in magenta");
+                  "in their class's colour");
   cmd->add_option("--range", a->range, "Half width of the view in metres")
       ->capture_default_str()
       ->check(CLI::Range(1.0F, 200.0F));
@@ -130,6 +143,10 @@ void add_render(CLI::App& app) {
   cmd->add_option("--ppm", a->ppm, "Pixels per metre")
       ->capture_default_str()
       ->check(CLI::Range(0.5F, 50.0F));
+  cmd->add_option("--grid-of", a->grid_of,
+                  "Frozen weights file: outline the region its detector sees")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--no-legend", a->no_legend, "Leave out the legend and the scale bar");
   cmd->callback([a] { run_render(*a); });
 }
 

@@ -3,16 +3,28 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <vector>
+
+#include "mixsup/render/text.hpp"
 
 namespace mixsup::render {
 namespace {
 
 constexpr Rgb kBackground{12, 12, 16};
 constexpr Rgb kGroundTruth{255, 255, 255};  // white: clear of every point colour
-constexpr Rgb kPrediction{255, 60, 200};
 constexpr Rgb kRing{45, 45, 55};
+constexpr Rgb kGrid{255, 150, 40};
+constexpr Rgb kPanel{28, 28, 36};
+constexpr Rgb kText{225, 225, 225};
+constexpr int kTextScale = 2;
+
+Rgb brighten(Rgb c, int by) {
+  const auto up = [by](std::uint8_t v) { return static_cast<std::uint8_t>(std::min(255, v + by)); };
+  return {up(c.r), up(c.g), up(c.b)};
+}
 
 struct Projector {
   const BevView& view;
@@ -63,6 +75,111 @@ Rgb ramp(double t) {
     return static_cast<std::uint8_t>(std::lround(255.0 * std::clamp(v, 0.0, 1.0)));
   };
   return {u8(1.6 * t - 0.4), u8(0.15 + 0.85 * std::sin(t * 3.14159 * 0.75)), u8(0.8 - 0.9 * t)};
+}
+
+void fill_rect(Image& img, int x0, int y0, int x1, int y1, Rgb c) {
+  for (int y = y0; y < y1; ++y) {
+    for (int x = x0; x < x1; ++x) {
+      img.set(x, y, c);
+    }
+  }
+}
+
+struct LegendEntry {
+  Rgb colour;
+  std::string label;
+  bool swatch_is_box;  // a box outline, else a filled square (points)
+};
+
+std::vector<LegendEntry> legend_entries(Colouring colouring, bool by_class,
+                                        const Overlays& overlays) {
+  constexpr std::array<const char*, io::kNumObjectClasses> kNames{"car", "pedestrian", "cyclist"};
+  std::vector<LegendEntry> entries;
+  const char* points = by_class                            ? "points: by class"
+                       : colouring == Colouring::by_height ? "points: by height (-2 to 2 m)"
+                                                           : "points: by intensity";
+  entries.push_back({kText, points, false});
+  bool any_truth = false;
+  for (const io::Object& o : overlays.ground_truth) {
+    any_truth = any_truth || o.type != io::ObjectType::dont_care;
+  }
+  if (any_truth) {
+    entries.push_back({kGroundTruth, "ground truth", true});
+  }
+  std::array<bool, io::kNumObjectClasses> cluster_of{};
+  for (const ClusterOverlay& c : overlays.clusters) {
+    cluster_of[static_cast<std::size_t>(c.cls)] = true;
+  }
+  std::array<bool, io::kNumObjectClasses> predicted{};
+  for (const io::Object& o : overlays.predictions) {
+    if (const std::optional<io::ObjectClass> cls = io::label_class(o.type)) {
+      predicted[static_cast<std::size_t>(*cls)] = true;
+    }
+  }
+  for (std::size_t k = 0; k < kNames.size(); ++k) {
+    const auto cls = static_cast<io::ObjectClass>(k);
+    if (cluster_of[k]) {
+      entries.push_back({cluster_colour(cls), std::string(kNames[k]) + " cluster", false});
+    }
+  }
+  for (std::size_t k = 0; k < kNames.size(); ++k) {
+    const auto cls = static_cast<io::ObjectClass>(k);
+    if (predicted[k]) {
+      entries.push_back({prediction_colour(cls), std::string(kNames[k]) + " prediction", true});
+    }
+  }
+  if (overlays.detector_grid) {
+    entries.push_back({kGrid, "detector grid", true});
+  }
+  return entries;
+}
+
+void draw_legend(Image& img, Colouring colouring, bool by_class, const Overlays& overlays) {
+  const std::vector<LegendEntry> entries = legend_entries(colouring, by_class, overlays);
+  constexpr int kMargin = 8;
+  constexpr int kLine = (kGlyphHeight + 4) * kTextScale;
+  constexpr int kSwatch = kGlyphHeight * kTextScale;
+  int width = 0;
+  for (const LegendEntry& e : entries) {
+    width = std::max(width, text_width(e.label, kTextScale));
+  }
+  const int panel_w = kMargin * 3 + kSwatch + width;
+  const int panel_h = kMargin * 2 + kLine * static_cast<int>(entries.size());
+  fill_rect(img, kMargin, kMargin, kMargin + panel_w, kMargin + panel_h, kPanel);
+  int y = kMargin * 2;
+  for (const LegendEntry& e : entries) {
+    const int sx = kMargin * 2;
+    if (e.swatch_is_box) {
+      draw_line(img, sx, y, sx + kSwatch - 1, y, e.colour);
+      draw_line(img, sx + kSwatch - 1, y, sx + kSwatch - 1, y + kSwatch - 1, e.colour);
+      draw_line(img, sx + kSwatch - 1, y + kSwatch - 1, sx, y + kSwatch - 1, e.colour);
+      draw_line(img, sx, y + kSwatch - 1, sx, y, e.colour);
+    } else {
+      fill_rect(img, sx + 3, y + 3, sx + kSwatch - 3, y + kSwatch - 3, e.colour);
+    }
+    draw_text(img, sx + kSwatch + kMargin, y, e.label, kText, kTextScale);
+    y += kLine;
+  }
+}
+
+// The longest of 1-2-5 steps of metres that fits a fifth of the picture's width.
+void draw_scale_bar(Image& img, double pixels_per_metre) {
+  double metres = 1.0;
+  for (const double m : {1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0}) {
+    if (m * pixels_per_metre <= 0.2 * img.width) {
+      metres = m;
+    }
+  }
+  const int length = static_cast<int>(std::lround(metres * pixels_per_metre));
+  constexpr int kMargin = 16;
+  const int x0 = kMargin;
+  const int y0 = img.height - kMargin;
+  fill_rect(img, x0, y0 - 2, x0 + length, y0 + 1, kText);
+  fill_rect(img, x0, y0 - 8, x0 + 2, y0 + 1, kText);
+  fill_rect(img, x0 + length - 2, y0 - 8, x0 + length, y0 + 1, kText);
+  char label[16];
+  std::snprintf(label, sizeof label, "%d m", static_cast<int>(metres));
+  draw_text(img, x0, y0 - 10 - kGlyphHeight * kTextScale, label, kText, kTextScale);
 }
 
 }  // namespace
@@ -126,6 +243,19 @@ Rgb class_colour(io::ObjectClass cls) noexcept {
   return class_colour(io::PointClass::unknown);
 }
 
+Rgb ground_truth_colour() noexcept {
+  return kGroundTruth;
+}
+Rgb prediction_colour(io::ObjectClass cls) noexcept {
+  return brighten(class_colour(cls), 90);
+}
+Rgb cluster_colour(io::ObjectClass cls) noexcept {
+  return brighten(class_colour(cls), 60);
+}
+Rgb grid_colour() noexcept {
+  return kGrid;
+}
+
 Image render_bev(const io::Frame& frame, const BevView& view, Colouring colouring,
                  const Overlays& overlays) {
   const double w = (view.y_max - view.y_min) * view.pixels_per_metre;
@@ -157,10 +287,7 @@ Image render_bev(const io::Frame& frame, const BevView& view, Colouring colourin
   }
 
   for (const ClusterOverlay& cluster : overlays.clusters) {
-    const Rgb c = class_colour(cluster.cls);
-    const Rgb bright{static_cast<std::uint8_t>(std::min(255, c.r + 60)),
-                     static_cast<std::uint8_t>(std::min(255, c.g + 60)),
-                     static_cast<std::uint8_t>(std::min(255, c.b + 60))};
+    const Rgb bright = cluster_colour(cluster.cls);
     for (const std::uint32_t id : cluster.point_ids) {
       if (id >= frame.points.size()) {
         continue;
@@ -181,7 +308,25 @@ Image render_bev(const io::Frame& frame, const BevView& view, Colouring colourin
     }
   }
   for (const io::Object& o : overlays.predictions) {
-    draw_box(img, p, o.box, kPrediction);
+    const std::optional<io::ObjectClass> cls = io::label_class(o.type);
+    draw_box(img, p, o.box, cls ? prediction_colour(*cls) : brighten(kRing, 120));
+  }
+  if (overlays.detector_grid) {
+    const Region& g = *overlays.detector_grid;
+    const double left = p.col(g.y_max);
+    const double right = p.col(g.y_min);
+    const double top = p.row(g.x_max);
+    const double bottom = p.row(g.x_min);
+    draw_line(img, left, top, right, top, kGrid);
+    draw_line(img, right, top, right, bottom, kGrid);
+    draw_line(img, right, bottom, left, bottom, kGrid);
+    draw_line(img, left, bottom, left, top, kGrid);
+  }
+  if (view.legend) {
+    draw_legend(img, colouring, by_class, overlays);
+  }
+  if (view.scale_bar) {
+    draw_scale_bar(img, view.pixels_per_metre);
   }
   return img;
 }

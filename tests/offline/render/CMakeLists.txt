@@ -1,1 +1,1 @@
-mixsup_test(render_test SOURCES bev_test.cpp DEPS mixsup::render LABELS offline)
+mixsup_test(render_test SOURCES bev_test.cpp annotations_test.cpp DEPS mixsup::render LABELS offline)

@@ -48,7 +48,7 @@ TEST(RenderBevTest, BoxesAndClustersAreDrawn) {
   const io::Object objects[] = {gt, dont_care};
   const std::uint32_t ids[] = {0};
   const ClusterOverlay clusters[] = {{io::ObjectClass::pedestrian, ids}};
-  const Image img = render_bev(f, BevView{}, Colouring::by_intensity, {objects, clusters, {}});
+  const Image img = render_bev(f, BevView{}, Colouring::by_intensity, {objects, clusters, {}, {}});
   // Front-left corner of the car (22, -9): col (60 + 9) * 10, row (60 - 22) * 10.
   const Rgb corner = img.at(690, 380);
   EXPECT_EQ(corner.r, 255);  // ground truth is white

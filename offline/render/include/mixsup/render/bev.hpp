@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -35,6 +36,17 @@ struct BevView {
   float y_min = -60.0F;
   float y_max = 60.0F;
   float pixels_per_metre = 10.0F;
+  // A legend of what is drawn (top left) and a scale bar (bottom left).
+  bool legend = true;
+  bool scale_bar = true;
+};
+
+// A rectangle of the ground plane in the LiDAR frame, metres.
+struct Region {
+  float x_min;
+  float x_max;
+  float y_min;
+  float y_max;
 };
 
 enum class Colouring { by_class, by_intensity, by_height };
@@ -48,11 +60,17 @@ struct ClusterOverlay {
 struct Overlays {
   std::span<const io::Object> ground_truth;  // DontCare rows are skipped
   std::span<const ClusterOverlay> clusters;
-  std::span<const io::Object> predictions;
+  std::span<const io::Object> predictions;  // drawn in their class's colour, brightened
+  std::optional<Region> detector_grid;      // outlined: where the detector looks
 };
 
 [[nodiscard]] Rgb class_colour(io::PointClass cls) noexcept;
 [[nodiscard]] Rgb class_colour(io::ObjectClass cls) noexcept;
+// The colours of the overlays, for the legend and for tests.
+[[nodiscard]] Rgb ground_truth_colour() noexcept;
+[[nodiscard]] Rgb prediction_colour(io::ObjectClass cls) noexcept;
+[[nodiscard]] Rgb cluster_colour(io::ObjectClass cls) noexcept;
+[[nodiscard]] Rgb grid_colour() noexcept;
 
 // Throws std::invalid_argument for an empty or inverted view, or one over 16k pixels a side.
 [[nodiscard]] Image render_bev(const io::Frame& frame, const BevView& view, Colouring colouring,
