@@ -20,11 +20,17 @@ if(MIXSUP_CCACHE AND MIXSUP_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/toolchain)
+include(GNUInstallDirs)
 include(flags)
 include(rooms)
 
 option(MIXSUP_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(MIXSUP_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# The aarch64 build is the vehicle's: models, io and runtime with their tests. offline's
+# libraries are still built where a runtime test links them (the train-to-runtime parity tests);
+# the offline tool and offline's own tests are left to the native builds.
+option(MIXSUP_VEHICLE_ONLY "Build and test only what runs on the vehicle (models, io, runtime)"
+       OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 if(MIXSUP_BUILD_TESTS)
@@ -39,16 +45,53 @@ endif()
 # Debian's arm64 package cannot be installed.
 find_package(CycloneDDS QUIET)
 message(STATUS "mixsup: target ${CMAKE_SYSTEM_PROCESSOR}, Cyclone DDS: ${CycloneDDS_FOUND}, "
-               "sanitizers: '${MIXSUP_SANITIZE}', native: ${MIXSUP_NATIVE}")
+               "sanitizers: '${MIXSUP_SANITIZE}', native: ${MIXSUP_NATIVE}, "
+               "vehicle only: ${MIXSUP_VEHICLE_ONLY}")
 
 # Order matters: a library's dependencies must be declared before it.
 add_subdirectory(models)
 add_subdirectory(io)
 add_subdirectory(runtime)
-add_subdirectory(offline)
+if(MIXSUP_VEHICLE_ONLY)
+  add_subdirectory(offline EXCLUDE_FROM_ALL)
+else()
+  add_subdirectory(offline)
+endif()
 if(MIXSUP_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 if(MIXSUP_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# The installed package (cmake --install): libraries, headers, programs, the IDL and the Cyclone
+# configs; find_package(mixsup) through mixsupConfig.cmake, pkg-config through mixsup.pc. The
+# version is project()'s above, the one place it is written.
+include(CMakePackageConfigHelpers)
+set(MIXSUP_PACKAGE_WITH_DDS ${CycloneDDS_FOUND})
+if(NOT MIXSUP_PACKAGE_WITH_DDS)
+  set(MIXSUP_PACKAGE_WITH_DDS FALSE)
+endif()
+set(MIXSUP_BUILD_DESCRIPTION "${CMAKE_BUILD_TYPE} for ${CMAKE_SYSTEM_PROCESSOR}")
+set(_mixsup_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/mixsup)
+install(EXPORT mixsupTargets NAMESPACE mixsup:: DESTINATION ${_mixsup_cmake_dir}
+        COMPONENT development)
+configure_package_config_file(toolchain/mixsupConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/mixsupConfig.cmake
+  INSTALL_DESTINATION ${_mixsup_cmake_dir}
+  PATH_VARS CMAKE_INSTALL_DATADIR)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mixsupConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mixsupConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/mixsupConfigVersion.cmake
+        DESTINATION ${_mixsup_cmake_dir} COMPONENT development)
+# Static libraries: pkg-config needs each one, a library before those it uses.
+set(_mixsup_pc_libs "")
+foreach(_lib runtime_pipeline runtime_memory runtime_stats runtime_concurrency model detectors
+             weights nn dataset geometry)
+  string(APPEND _mixsup_pc_libs " -lmixsup_${_lib}")
+endforeach()
+string(STRIP "${_mixsup_pc_libs}" MIXSUP_PC_LIBS)
+configure_file(toolchain/mixsup.pc.in ${CMAKE_CURRENT_BINARY_DIR}/mixsup.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mixsup.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig
+        COMPONENT development)

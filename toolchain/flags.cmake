@@ -6,6 +6,10 @@ set(MIXSUP_SANITIZE "" CACHE STRING "Sanitizers: empty, 'address;undefined' or '
 
 add_library(mixsup_flags INTERFACE)
 add_library(mixsup::flags ALIAS mixsup_flags)
+# In the export set because the static libraries name it ($<LINK_ONLY:...>): it carries no link
+# options, so an installed consumer compiles with its own warnings.
+set_target_properties(mixsup_flags PROPERTIES EXPORT_NAME flags)
+install(TARGETS mixsup_flags EXPORT mixsupTargets)
 
 target_compile_features(mixsup_flags INTERFACE cxx_std_20)
 target_compile_options(mixsup_flags INTERFACE

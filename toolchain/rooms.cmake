@@ -60,18 +60,38 @@ function(mixsup_library name)
   if(arg_EXCLUDE_FROM_ALL)
     set(_exclude EXCLUDE_FROM_ALL)
   endif()
+  # The include folder is the source tree's in a build and <prefix>/include once installed.
+  set(_includes $<BUILD_INTERFACE:${arg_INCLUDE_DIR}>
+                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   if(arg_SOURCES)
     add_library(${name} STATIC ${_exclude} ${arg_SOURCES})
     target_link_libraries(${name} PUBLIC ${arg_DEPS} PRIVATE ${arg_PRIVATE_DEPS} mixsup::flags)
     if(EXISTS ${arg_INCLUDE_DIR})
-      target_include_directories(${name} PUBLIC ${arg_INCLUDE_DIR})
+      target_include_directories(${name} PUBLIC ${_includes})
     endif()
   else()
     add_library(${name} INTERFACE ${_exclude})
     target_link_libraries(${name} INTERFACE ${arg_DEPS})
-    target_include_directories(${name} INTERFACE ${arg_INCLUDE_DIR})
+    target_include_directories(${name} INTERFACE ${_includes})
+  endif()
+  if(NOT arg_EXCLUDE_FROM_ALL AND NOT arg_ROOM MATCHES "^(tests|bench)$"
+     AND NOT (MIXSUP_VEHICLE_ONLY AND arg_ROOM STREQUAL "offline"))
+    mixsup_install_library(${name})
+    if(EXISTS ${arg_INCLUDE_DIR})
+      install(DIRECTORY ${arg_INCLUDE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+              COMPONENT development)
+    endif()
   endif()
   set_target_properties(${name} PROPERTIES MIXSUP_ROOM ${arg_ROOM})
+endfunction()
+
+# mixsup_install_library(<target>): installs a library into the package's export set; installed
+# it is mixsup::<name without the mixsup_ prefix>, the name of its alias in the build tree.
+function(mixsup_install_library name)
+  string(REGEX REPLACE "^mixsup_" "" _export ${name})
+  set_target_properties(${name} PROPERTIES EXPORT_NAME ${_export})
+  install(TARGETS ${name} EXPORT mixsupTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT development)
 endfunction()
 
 # mixsup_executable(<name> ROOM <room> SOURCES ... [DEPS ...])

@@ -31,7 +31,10 @@ idlc_generate(TARGET mixsup_dds_idl
 add_library(mixsup_dds_types STATIC ${_mixsup_dds_gen_sources})
 add_dependencies(mixsup_dds_types mixsup_dds_idl_generate)
 target_link_libraries(mixsup_dds_types PUBLIC CycloneDDS::ddsc)
-target_include_directories(mixsup_dds_types SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+# Installed, the generated headers sit in include/mixsup/idl (they include each other by bare name).
+target_include_directories(mixsup_dds_types SYSTEM PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/mixsup/idl>)
 set_target_properties(mixsup_dds_types PROPERTIES MIXSUP_ROOM io)
 
 mixsup_library(mixsup_dds ROOM io
@@ -44,3 +47,10 @@ mixsup_library(mixsup_dds ROOM io
     src/time.cpp
   DEPS mixsup_dds_types CycloneDDS::ddsc mixsup::detectors mixsup::dataset mixsup::geometry)
 add_library(mixsup::dds ALIAS mixsup_dds)
+
+mixsup_install_library(mixsup_dds_types)
+list(TRANSFORM _mixsup_dds_gen_sources REPLACE "\\.c$" ".h" OUTPUT_VARIABLE _mixsup_dds_gen_headers)
+install(FILES ${_mixsup_dds_gen_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mixsup/idl
+        COMPONENT development)
+install(FILES ${_mixsup_dds_idl_files} DESTINATION ${CMAKE_INSTALL_DATADIR}/mixsup/idl
+        COMPONENT runtime)

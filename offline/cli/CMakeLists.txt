@@ -28,3 +28,7 @@ if(TARGET mixsup::dds)
   target_link_libraries(mixsup PRIVATE mixsup::dds)
   target_compile_definitions(mixsup PRIVATE MIXSUP_WITH_DDS)
 endif()
+
+if(NOT MIXSUP_VEHICLE_ONLY)
+  install(TARGETS mixsup RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+endif()

@@ -19,3 +19,8 @@ set_source_files_properties(src/node.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION O
 mixsup_executable(mixsup-node ROOM runtime
   SOURCES app/main.cpp
   DEPS mixsup::node CLI11::CLI11)
+
+install(TARGETS mixsup-node RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/mixsup/config COMPONENT runtime)
+install(FILES weights/centerpoint_pillar_mixsup.mixsupw
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/mixsup/weights COMPONENT runtime)

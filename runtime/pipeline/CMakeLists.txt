@@ -14,6 +14,12 @@ mixsup_library(mixsup_runtime_pipeline ROOM runtime
        mixsup::detectors mixsup::model mixsup::nn Threads::Threads)
 add_library(mixsup::runtime_pipeline ALIAS mixsup_runtime_pipeline)
 
+# mixsup::runtime: what a program that embeds the detector links (the pipeline and the loader of
+# frozen weights); examples/embed_runtime finds it installed with find_package(mixsup).
+mixsup_library(mixsup_runtime ROOM runtime DEPS mixsup::runtime_pipeline mixsup::model)
+add_library(mixsup::runtime ALIAS mixsup_runtime)
+
 mixsup_executable(mixsup-runtime ROOM runtime
   SOURCES app/main.cpp
   DEPS mixsup::runtime_pipeline mixsup::kitti CLI11::CLI11)
+install(TARGETS mixsup-runtime RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)

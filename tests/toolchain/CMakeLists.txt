@@ -18,3 +18,16 @@ if(MIXSUP_PYTHON3)
 else()
   message(STATUS "python3 not found: the docs.* tests are not registered")
 endif()
+
+# The package installs and serves another project (examples/embed_runtime), through
+# find_package(mixsup) and pkg-config. Native, unsanitised builds only: a sanitised install would
+# need its consumer to link the sanitizer runtimes too.
+find_program(MIXSUP_PKG_CONFIG pkg-config)
+if(NOT CMAKE_CROSSCOMPILING AND NOT MIXSUP_SANITIZE AND MIXSUP_PKG_CONFIG)
+  add_test(NAME install.embed_runtime COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_embed_runtime.sh)
+  set_tests_properties(install.embed_runtime PROPERTIES
+    ENVIRONMENT "BUILD=${PROJECT_BINARY_DIR};SRC=${PROJECT_SOURCE_DIR};WORK=${CMAKE_CURRENT_BINARY_DIR}/install_test;CXX_COMPILER=${CMAKE_CXX_COMPILER}"
+    LABELS "toolchain;install" RESOURCE_LOCK build_tree TIMEOUT 600)
+elseif(NOT CMAKE_CROSSCOMPILING AND NOT MIXSUP_SANITIZE)
+  message(WARNING "pkg-config not found (toolchain/install-deps installs it): install.embed_runtime is not registered")
+endif()
