@@ -13,14 +13,16 @@ source_dir=$(cd "$(dirname "$0")/../.." && pwd)
 # default /dev/shm is 64 MiB).
 shm_free_kib=$(df --output=avail -k /dev/shm | tail -1)
 [ "$shm_free_kib" -ge $((256 * 1024)) ] || { echo "SKIP: /dev/shm has $((shm_free_kib / 1024)) MiB free, RouDi needs ~210"; exit 77; }
-if ! pgrep -x iox-roudi > /dev/null; then
-  iox-roudi -c "$source_dir/runtime/node/config/roudi.toml" > "$WORK/roudi.log" 2>&1 &
-  roudi_pid=$!
-  pids+=("$roudi_pid")
-  wait_for "$WORK/roudi.log" 'RouDi is ready for clients' 30
-else
-  echo "a RouDi is already running: using it"
+# RouDi is one per host. One that another process started (a second build tree's test run, a
+# developer's node) may stop under this test, and the node then aborts: skip instead.
+if pgrep -x iox-roudi > /dev/null; then
+  echo "SKIP: a RouDi of another process runs on this host (its lifetime is not this test's)"
+  exit 77
 fi
+iox-roudi -c "$source_dir/runtime/node/config/roudi.toml" > "$WORK/roudi.log" 2>&1 &
+roudi_pid=$!
+pids+=("$roudi_pid")
+wait_for "$WORK/roudi.log" 'RouDi is ready for clients' 30
 # The shipped file plus Cyclone's shared-memory trace, one file per process.
 sed "s|</Domain>|<Tracing><Category>shm</Category><OutputFile>$WORK/cyclone_\${CYCLONEDDS_PID}.log</OutputFile></Tracing></Domain>|" \
   "$source_dir/runtime/node/config/cyclonedds-shm.xml" > "$WORK/cyclonedds-shm-trace.xml"

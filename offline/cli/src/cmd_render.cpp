@@ -84,6 +84,7 @@ void run_render(const RenderArgs& a) {
     }
     overlays.ground_truth = boxes;
     overlays.clusters = clusters;
+    view.truth_name = "box labels";
   }
   std::vector<io::Object> predicted;
   if (!a.predictions.empty()) {

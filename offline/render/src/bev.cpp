@@ -91,7 +91,7 @@ struct LegendEntry {
   bool swatch_is_box;  // a box outline, else a filled square (points)
 };
 
-std::vector<LegendEntry> legend_entries(Colouring colouring, bool by_class,
+std::vector<LegendEntry> legend_entries(const BevView& view, Colouring colouring, bool by_class,
                                         const Overlays& overlays) {
   constexpr std::array<const char*, io::kNumObjectClasses> kNames{"car", "pedestrian", "cyclist"};
   std::vector<LegendEntry> entries;
@@ -104,7 +104,7 @@ std::vector<LegendEntry> legend_entries(Colouring colouring, bool by_class,
     any_truth = any_truth || o.type != io::ObjectType::dont_care;
   }
   if (any_truth) {
-    entries.push_back({kGroundTruth, "ground truth", true});
+    entries.push_back({kGroundTruth, view.truth_name, true});
   }
   std::array<bool, io::kNumObjectClasses> cluster_of{};
   for (const ClusterOverlay& c : overlays.clusters) {
@@ -134,8 +134,9 @@ std::vector<LegendEntry> legend_entries(Colouring colouring, bool by_class,
   return entries;
 }
 
-void draw_legend(Image& img, Colouring colouring, bool by_class, const Overlays& overlays) {
-  const std::vector<LegendEntry> entries = legend_entries(colouring, by_class, overlays);
+void draw_legend(Image& img, const BevView& view, Colouring colouring, bool by_class,
+                 const Overlays& overlays) {
+  const std::vector<LegendEntry> entries = legend_entries(view, colouring, by_class, overlays);
   constexpr int kMargin = 8;
   constexpr int kLine = (kGlyphHeight + 4) * kTextScale;
   constexpr int kSwatch = kGlyphHeight * kTextScale;
@@ -323,7 +324,7 @@ Image render_bev(const io::Frame& frame, const BevView& view, Colouring colourin
     draw_line(img, left, bottom, left, top, kGrid);
   }
   if (view.legend) {
-    draw_legend(img, colouring, by_class, overlays);
+    draw_legend(img, view, colouring, by_class, overlays);
   }
   if (view.scale_bar) {
     draw_scale_bar(img, view.pixels_per_metre);

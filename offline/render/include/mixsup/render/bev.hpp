@@ -39,6 +39,8 @@ struct BevView {
   // A legend of what is drawn (top left) and a scale bar (bottom left).
   bool legend = true;
   bool scale_bar = true;
+  // What the white boxes are, in the legend: "ground truth", or "box labels" of a label set.
+  const char* truth_name = "ground truth";
 };
 
 // A rectangle of the ground plane in the LiDAR frame, metres.
