@@ -20,7 +20,7 @@ mixsup_executable(mixsup ROOM offline
     src/cmd_compare.cpp
     src/cmd_pseudo.cpp
   DEPS mixsup::kitti mixsup::labels mixsup::render mixsup::sim mixsup::train_loop
-       mixsup::train_graph mixsup::model mixsup::detectors mixsup::eval nlohmann_json::nlohmann_json CLI11::CLI11)
+       mixsup::train_world mixsup::train_graph mixsup::model mixsup::detectors mixsup::eval nlohmann_json::nlohmann_json CLI11::CLI11)
 
 # replay / listen: the DDS side of the tool, where Cyclone DDS is there.
 if(TARGET mixsup::dds)

@@ -28,6 +28,41 @@ mixsup_library(mixsup_train_assign ROOM offline
   DEPS mixsup::geometry mixsup::dataset mixsup::labels mixsup::detectors)
 add_library(mixsup::train_assign ALIAS mixsup_train_assign)
 
+# Data-parallel training over several processes (issue 27, section 3): the exchange the trainer
+# sees (no MPI in it), and the World `mixsup train` starts: MPI's under mpirun when the build has
+# MPI, else this process alone. MIXSUP_MPI=OFF, no MPI found or a cross build (whose MPI would
+# be the host's): everything builds and trains as one process.
+mixsup_library(mixsup_train_dist ROOM offline
+  INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/dist/include
+  SOURCES dist/src/gradient_exchange.cpp
+  DEPS mixsup::train_nn)
+add_library(mixsup::train_dist ALIAS mixsup_train_dist)
+option(MIXSUP_MPI "Data-parallel training over MPI (mpirun -np N mixsup train) when MPI is found"
+       ON)
+set(MIXSUP_WITH_MPI OFF CACHE INTERNAL "MPI found and used (tests/offline/cli registers its tests)")
+if(MIXSUP_MPI AND NOT CMAKE_CROSSCOMPILING)
+  set(MPI_CXX_SKIP_MPICXX ON)  # the C API only; the C++ bindings are deprecated
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    set(MIXSUP_WITH_MPI ON CACHE INTERNAL "")
+  else()
+    message(STATUS "mixsup: no MPI (libopenmpi-dev): training runs as one process")
+  endif()
+endif()
+if(MIXSUP_WITH_MPI)
+  mixsup_library(mixsup_train_world ROOM offline
+    INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/dist/include
+    SOURCES dist/src/world_mpi.cpp
+    DEPS mixsup::train_dist
+    PRIVATE_DEPS MPI::MPI_CXX)
+else()
+  mixsup_library(mixsup_train_world ROOM offline
+    INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/dist/include
+    SOURCES dist/src/world_local.cpp
+    DEPS mixsup::train_dist)
+endif()
+add_library(mixsup::train_world ALIAS mixsup_train_world)
+
 # The network container's learning side: GraphTrainer (training / eval forward, backward,
 # data-parallel replicas, checkpoints) and export to the frozen-weights file.
 if(NOT TARGET nlohmann_json::nlohmann_json)
@@ -45,6 +80,7 @@ mixsup_library(mixsup_train_graph ROOM offline
     graph/src/graph_export.cpp
     graph/src/graph_trainer.cpp
     graph/src/optimiser.cpp
+    graph/src/replica_exchange.cpp
     graph/src/ops/activations.cpp
     graph/src/ops/concat.cpp
     graph/src/ops/conv2d.cpp
@@ -54,8 +90,8 @@ mixsup_library(mixsup_train_graph ROOM offline
     graph/src/ops/pillar_max.cpp
     graph/src/ops/registry.cpp
     graph/src/ops/scatter_to_bev.cpp
-  DEPS mixsup::train_nn mixsup::nn mixsup::weights nlohmann_json::nlohmann_json
-       Threads::Threads)
+  DEPS mixsup::train_nn mixsup::train_dist mixsup::nn mixsup::weights
+       nlohmann_json::nlohmann_json Threads::Threads)
 add_library(mixsup::train_graph ALIAS mixsup_train_graph)
 # One op, one file (as models/nn): the same names in each file's anonymous namespace.
 file(GLOB _train_op_sources ${CMAKE_CURRENT_SOURCE_DIR}/graph/src/ops/*.cpp)
@@ -69,6 +105,6 @@ mixsup_library(mixsup_train_loop ROOM offline
     loop/src/prepared_batch.cpp
     loop/src/train_loop.cpp
     loop/src/training_data.cpp
-  DEPS mixsup::train_graph mixsup::train_assign mixsup::detectors mixsup::model mixsup::kitti
-       mixsup::labels nlohmann_json::nlohmann_json Threads::Threads)
+  DEPS mixsup::train_graph mixsup::train_dist mixsup::train_assign mixsup::detectors mixsup::model
+       mixsup::kitti mixsup::labels nlohmann_json::nlohmann_json Threads::Threads)
 add_library(mixsup::train_loop ALIAS mixsup_train_loop)

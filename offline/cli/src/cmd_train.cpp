@@ -2,9 +2,15 @@
 // MixSup's assignment (box labels and cluster labels; all boxes is full supervision). Writes
 // RUN/model_config.json, RUN/checkpoint.bin (periodically; a rerun of the same command
 // resumes from it), RUN/train_log.tsv and, at the end, RUN/weights.mixsupw.
+//
+// Under mpirun (a build with MPI) every process is one rank: each runs its share of the batch's
+// replicas, rank 0 alone prints and writes, and an error on any rank ends the whole job with
+// that rank's message (offline/train/README.md, "Training on several machines").
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
+#include <exception>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -14,6 +20,7 @@
 
 #include "mixsup/labels/label_set_file.hpp"
 #include "mixsup/model/config_json.hpp"
+#include "mixsup/train/dist/world.hpp"
 #include "mixsup/train/loop/train_loop.hpp"
 #include "mixsup/train/loop/training_data.hpp"
 
@@ -44,8 +51,29 @@ std::string clock_text(double s) {
   return buf;
 }
 
-void run_train(TrainArgs& a) {
+// Test only: "RANK:STEP" makes that rank throw after that step's progress report (tests/offline/
+// cli/mpi_train.cmake checks that the job then ends with the rank's message, nobody hanging).
+struct InjectedFailure {
+  int rank = -1;
+  long long step = -1;
+};
+
+InjectedFailure injected_failure() {
+  InjectedFailure f;
+  if (const char* v = std::getenv("MIXSUP_TEST_FAIL_AT_STEP"); v != nullptr) {
+    if (std::sscanf(v, "%d:%lld", &f.rank, &f.step) != 2) {
+      throw std::runtime_error("MIXSUP_TEST_FAIL_AT_STEP must be RANK:STEP, got '" +
+                               std::string(v) + "'");
+    }
+  }
+  return f;
+}
+
+void train_on(TrainArgs& a, train::dist::World& world) {
   train::TrainOptions& o = a.options;
+  const bool lead = world.rank() == 0;
+  o.exchange = world.size() > 1 ? &world.exchange() : nullptr;
+  const InjectedFailure fail = injected_failure();
   if (!a.config.empty()) {
     o.model = read_model_config(a.config);
   }
@@ -62,12 +90,19 @@ void run_train(TrainArgs& a) {
     o.stop_after_steps = a.stop_after;
   }
   const labels::LabelSet set = labels::read_label_set(a.labels);
-  std::fprintf(stderr, "train: loading %zu frames of %s\n", set.frames.size(), a.data.c_str());
+  if (lead) {
+    std::fprintf(
+        stderr, "train: loading %zu frames of %s%s\n", set.frames.size(), a.data.c_str(),
+        world.size() > 1 ? (" on each of " + std::to_string(world.size()) + " ranks").c_str() : "");
+  }
   // Sized by the loader's count: frames that were never annotated are not read.
   std::optional<Progress> load;
   const train::TrainingData data = train::load_training_data(
       a.data, set,
       [&](std::size_t done, std::size_t total) {
+        if (!lead) {
+          return;
+        }
         if (!load) {
           load.emplace("load", total);
         }
@@ -77,18 +112,27 @@ void run_train(TrainArgs& a) {
   if (load) {
     load->finish();
   }
-  if (data.unannotated_frames > 0) {
+  if (lead && data.unannotated_frames > 0) {
     std::fprintf(stderr,
                  "train: %zu of %zu frames were never annotated (objects, no label) and are left "
                  "out; training on %zu\n",
                  data.unannotated_frames, set.frames.size(), data.samples.size());
   }
-  std::fprintf(stderr, "train: %zu box labels, %zu cluster labels, %zu in the paste database\n",
-               data.box_labels, data.cluster_labels, data.database.size());
-  std::filesystem::create_directories(o.out_dir);
-  write_model_config(o.out_dir / "model_config.json", o.model);
+  if (lead) {
+    std::fprintf(stderr, "train: %zu box labels, %zu cluster labels, %zu in the paste database\n",
+                 data.box_labels, data.cluster_labels, data.database.size());
+    std::filesystem::create_directories(o.out_dir);
+    write_model_config(o.out_dir / "model_config.json", o.model);
+  }
 
-  const train::TrainResult r = train::train_detector(o, data, [](const train::StepReport& s) {
+  const train::TrainResult r = train::train_detector(o, data, [&](const train::StepReport& s) {
+    if (world.rank() == fail.rank && s.step == fail.step) {
+      throw std::runtime_error("failing at step " + std::to_string(s.step) +
+                               " as MIXSUP_TEST_FAIL_AT_STEP asks");
+    }
+    if (!lead) {
+      return;
+    }
     std::fprintf(stderr,
                  "train: epoch %d step %lld/%lld loss %.4f (heatmap %.4f, regression %.4f) "
                  "lr %.2e %.1f samples/s ETA %s\n",
@@ -96,6 +140,9 @@ void run_train(TrainArgs& a) {
                  s.loss, s.heatmap, s.regression, s.lr, s.samples_per_s,
                  clock_text(s.eta_s).c_str());
   });
+  if (!lead) {
+    return;
+  }
   if (r.finished) {
     std::printf("trained %lld steps%s, final loss %.4f; wrote %s\n",
                 static_cast<long long>(r.steps), r.resumed ? " (resumed)" : "", r.last_loss,
@@ -103,6 +150,20 @@ void run_train(TrainArgs& a) {
   } else {
     std::printf("stopped after step %lld; rerun the same command to resume from %s\n",
                 static_cast<long long>(r.steps), r.checkpoint.string().c_str());
+  }
+}
+
+void run_train(TrainArgs& a) {
+  train::dist::World world;
+  if (world.size() == 1) {
+    train_on(a, world);  // errors reach main's handler, as ever
+    return;
+  }
+  try {
+    train_on(a, world);
+  } catch (const std::exception& e) {
+    // The other ranks may wait in a collective this one will never join: end them all.
+    world.abort("mixsup train", e.what());
   }
 }
 

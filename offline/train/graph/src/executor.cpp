@@ -104,7 +104,12 @@ void GraphTrainer::run_forward(Replica& r, const nn::GraphInputs& inputs, bool t
 }
 
 void GraphTrainer::forward_train(int replica_index, const nn::GraphInputs& inputs) {
-  run_forward(replica(replica_index), inputs, true);
+  Replica& r = replica(replica_index);
+  if (r.remote) {
+    throw TrainError("graph trainer: replica " + std::to_string(replica_index) +
+                     " runs in another process");
+  }
+  run_forward(r, inputs, true);
 }
 
 std::span<const nn::ConstTensor> GraphTrainer::outputs(int replica_index) const {

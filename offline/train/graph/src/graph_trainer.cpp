@@ -10,6 +10,7 @@
 #include <thread>
 #include <utility>
 
+#include "mixsup/train/dist/gradient_exchange.hpp"
 #include "mixsup/train/init.hpp"
 
 #include "ops/train_ops.hpp"
@@ -115,6 +116,21 @@ GraphTrainer::GraphTrainer(nn::Graph graph, GraphTrainerConfig config)
     }
     replicas_.push_back(std::move(rep));
   }
+  local_count_ = config_.replicas;
+  if (config_.exchange != nullptr && config_.exchange->size() > 1) {
+    exchange_ = config_.exchange;
+    const dist::ReplicaRange mine =
+        dist::local_replicas(config_.replicas, exchange_->rank(), exchange_->size());
+    first_local_ = mine.first;
+    local_count_ = mine.count;
+    for (int r = 0; r < config_.replicas; ++r) {
+      Replica& rep = *replicas_[static_cast<std::size_t>(r)];
+      rep.remote = r < mine.first || r >= mine.first + mine.count;
+      if (rep.remote) {
+        rep.remote_rows.assign(nodes.size(), 0.0);
+      }
+    }
+  }
   eval_ = std::make_unique<Replica>(nodes.size());
   initialize(config_.seed);
 }
@@ -176,16 +192,17 @@ void GraphTrainer::initialize(std::uint64_t seed) {
 }
 
 double GraphTrainer::step(std::span<const nn::GraphInputs> batch, const ReplicaLoss& loss) {
-  const int count_r = static_cast<int>(replicas_.size());
+  const int count_r = local_count_;
   if (static_cast<int>(batch.size()) != count_r) {
     throw TrainError("graph trainer: " + std::to_string(batch.size()) + " replica inputs for " +
                      std::to_string(count_r) + " replicas");
   }
   std::vector<double> losses(replicas_.size(), 0.0);
-  const auto work = [&](int r) {
+  const auto work = [&](int local) {
+    const int r = first_local_ + local;
     Replica& rep = replica(r);
     zero_replica_gradients(r);
-    run_forward(rep, batch[static_cast<std::size_t>(r)], true);
+    run_forward(rep, batch[static_cast<std::size_t>(local)], true);
     rep.out_grad.resize(rep.outputs.size());
     std::vector<nn::Tensor> grads;
     for (std::size_t k = 0; k < rep.outputs.size(); ++k) {
@@ -220,6 +237,9 @@ double GraphTrainer::step(std::span<const nn::GraphInputs> batch, const ReplicaL
     if (e) {
       std::rethrow_exception(e);
     }
+  }
+  if (exchange_ != nullptr) {
+    share_replicas(losses);
   }
   reduce_gradients();
   apply_step();

@@ -52,7 +52,8 @@ void GraphTrainer::apply_step() {
       if (!rep->has_forward) {
         continue;
       }
-      const auto rows = static_cast<double>(rep->plans[i].output.rows());
+      const double rows =
+          rep->remote ? rep->remote_rows[i] : static_cast<double>(rep->plans[i].output.rows());
       const double correction = rows > 1.0 ? rows / (rows - 1.0) : 1.0;
       for (std::size_t c = 0; c < rm.size(); ++c) {
         mean[c] += rep->mean[i][c];

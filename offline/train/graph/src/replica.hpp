@@ -61,6 +61,10 @@ struct GraphTrainer::Replica {
   std::vector<std::vector<float>> param_grad;  // per param (empty for running statistics)
   nn::GraphInputs inputs;
   bool has_forward = false;
+  // Run by another process: param_grad, mean, var and has_forward were received, and the rows
+  // of its batch statistics (per node) with them, for it has no plans.
+  bool remote = false;
+  std::vector<double> remote_rows;
 
   explicit Replica(std::size_t nodes)
       : pre(nodes),

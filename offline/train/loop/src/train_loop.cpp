@@ -10,6 +10,7 @@
 
 #include "mixsup/detectors/architecture.hpp"
 #include "mixsup/model/config_json.hpp"
+#include "mixsup/train/dist/gradient_exchange.hpp"
 #include "mixsup/train/error.hpp"
 #include "mixsup/train/graph_export.hpp"
 #include "mixsup/train/graph_trainer.hpp"
@@ -125,6 +126,19 @@ std::string options_fingerprint(const TrainOptions& o) {
 TrainResult train_detector(const TrainOptions& o, const TrainingData& data,
                            const StepCallback& on_step) {
   check(o, data);
+  dist::GradientExchange* const exchange =
+      o.exchange != nullptr && o.exchange->size() > 1 ? o.exchange : nullptr;
+  // Rank 0 writes; the others only compute (the run folder is shared).
+  const bool writes = exchange == nullptr || exchange->rank() == 0;
+  const dist::ReplicaRange share =
+      exchange != nullptr ? dist::local_replicas(o.replicas, exchange->rank(), exchange->size())
+                          : dist::ReplicaRange{.first = 0, .count = o.replicas};
+  if (exchange != nullptr) {
+    dist::require_same(*exchange, "the training options",
+                       options_fingerprint(o) + "/" +
+                           std::to_string(o.stop_after_steps.value_or(0)) + "/" +
+                           std::to_string(data.samples.size()));
+  }
   const std::size_t n = data.samples.size();
   const auto batch = static_cast<std::size_t>(o.batch_size);
   const std::int64_t per_epoch = static_cast<std::int64_t>(n / batch);  // the rest is dropped
@@ -141,6 +155,7 @@ TrainResult train_detector(const TrainOptions& o, const TrainingData& data,
   }
   tc.schedule.max_lr = o.max_lr;
   tc.max_grad_norm = o.max_grad_norm;
+  tc.exchange = exchange;
   GraphTrainer trainer(detectors::build_graph(o.model), tc);
   // Kaiming's gain suits layers followed by ReLU; the two output layers have none, and at full
   // gain their logits spread so wide that the first steps only unlearn confident false peaks
@@ -170,6 +185,13 @@ TrainResult train_detector(const TrainOptions& o, const TrainingData& data,
     step = extra.at("step").get<std::int64_t>();
     result.resumed = true;
   }
+  if (exchange != nullptr) {
+    // A rank that found no checkpoint (or another one) would start elsewhere in the run.
+    dist::require_same(*exchange,
+                       "the step resumed from (" + result.checkpoint.string() +
+                           " must be one file every rank reads)",
+                       std::to_string(step));
+  }
 
   const AssignConfig assign_config = assign_config_for(o.model, o.min_radius);
   validate(assign_config);
@@ -179,18 +201,24 @@ TrainResult train_detector(const TrainOptions& o, const TrainingData& data,
   for (int t = 0; t < threads; ++t) {
     scratch.emplace_back(o.model);
   }
-  std::vector<PreparedSample> prepared(batch);
-  std::vector<ReplicaInputs> replica_inputs(static_cast<std::size_t>(o.replicas));
-  std::vector<nn::GraphInputs> inputs(static_cast<std::size_t>(o.replicas));
   const std::size_t per_replica = batch / static_cast<std::size_t>(o.replicas);
+  // This process's samples of a batch: those of its replicas.
+  const std::size_t local_first = static_cast<std::size_t>(share.first) * per_replica;
+  const std::size_t local_samples = static_cast<std::size_t>(share.count) * per_replica;
+  std::vector<PreparedSample> prepared(local_samples);
+  std::vector<ReplicaInputs> replica_inputs(static_cast<std::size_t>(share.count));
+  std::vector<nn::GraphInputs> inputs(static_cast<std::size_t>(share.count));
   std::vector<double> hm_loss(static_cast<std::size_t>(o.replicas));
   std::vector<double> reg_loss(static_cast<std::size_t>(o.replicas));
   const std::size_t hm_size = assign_config.geometry.pixels() * kNumHeatmapChannels;
   const std::size_t reg_size = assign_config.geometry.pixels() * kNumRegressionChannels;
   const std::size_t dir_size = assign_config.geometry.pixels() * 2;
 
-  std::ofstream log(o.out_dir / "train_log.tsv", std::ios::app);
-  if (!result.resumed) {
+  std::ofstream log;
+  if (writes) {
+    log.open(o.out_dir / "train_log.tsv", std::ios::app);
+  }
+  if (writes && !result.resumed) {
     log << "step\tepoch\tloss\theatmap\tregression\tlr\n";
   }
   std::vector<std::size_t> order;
@@ -209,19 +237,28 @@ TrainResult train_detector(const TrainOptions& o, const TrainingData& data,
     const auto first = static_cast<std::size_t>(step % per_epoch) * batch;
 
     // Prepare the batch: sample k on thread k % threads, each with its own seed.
-    detail::for_each_strided(batch, threads, [&](std::size_t k, std::size_t t) {
-      const std::size_t index = order[first + k];
+    detail::for_each_strided(local_samples, threads, [&](std::size_t k, std::size_t t) {
+      const std::size_t index = order[first + local_first + k];
       const std::uint64_t seed =
           mix(o.seed, kSampleAugment, static_cast<std::uint64_t>(epoch) << 32 | index);
       prepare_sample(o.model, assign_config, augment, &data.database, seed, data.samples[index],
                      scratch[t], prepared[k]);
     });
 
+    // The whole batch's counts, summed in sample order on every rank.
+    std::vector<double> counts;
+    for (const PreparedSample& p : prepared) {
+      counts.push_back(static_cast<double>(p.targets.num_peaks));
+      counts.push_back(static_cast<double>(p.targets.num_box_labels));
+    }
+    if (exchange != nullptr) {
+      counts = dist::allgather(*exchange, std::span<const double>(counts));
+    }
     double peaks = 0.0;
     double boxes = 0.0;
-    for (const PreparedSample& p : prepared) {
-      peaks += static_cast<double>(p.targets.num_peaks);
-      boxes += static_cast<double>(p.targets.num_box_labels);
+    for (std::size_t k = 0; k < counts.size(); k += 2) {
+      peaks += counts[k];
+      boxes += counts[k + 1];
     }
     peaks = std::max(1.0, peaks);
     boxes = std::max(1.0, boxes);
@@ -239,11 +276,12 @@ TrainResult train_detector(const TrainOptions& o, const TrainingData& data,
     const ReplicaLoss loss = [&](int replica, std::span<const nn::ConstTensor> outputs,
                                  std::span<const nn::Tensor> grads) {
       const auto r = static_cast<std::size_t>(replica);
+      const std::size_t local = r - static_cast<std::size_t>(share.first);
       double hm = 0.0;
       double reg = 0.0;
       double dir = 0.0;
       for (std::size_t k = 0; k < per_replica; ++k) {
-        const Targets& t = prepared[r * per_replica + k].targets;
+        const Targets& t = prepared[local * per_replica + k].targets;
         const std::span<const float> logits = outputs[0].span().subspan(k * hm_size, hm_size);
         const std::span<const float> regression = outputs[1].span().subspan(k * reg_size, reg_size);
         const std::span<float> g_hm = grads[0].span().subspan(k * hm_size, hm_size);
@@ -270,6 +308,18 @@ TrainResult train_detector(const TrainOptions& o, const TrainingData& data,
     last = trainer.step(inputs, loss);
     ++step;
     ++done_here;
+    if (exchange != nullptr) {  // the other ranks' replicas' parts of the loss, for the log
+      std::vector<double> parts;
+      for (int r = share.first; r < share.first + share.count; ++r) {
+        parts.push_back(hm_loss[static_cast<std::size_t>(r)]);
+        parts.push_back(reg_loss[static_cast<std::size_t>(r)]);
+      }
+      parts = dist::allgather(*exchange, std::span<const double>(parts));
+      for (std::size_t r = 0; r < hm_loss.size(); ++r) {
+        hm_loss[r] = parts[2 * r];
+        reg_loss[r] = parts[2 * r + 1];
+      }
+    }
 
     double hm = 0.0;
     double reg = 0.0;
@@ -277,7 +327,10 @@ TrainResult train_detector(const TrainOptions& o, const TrainingData& data,
       hm += hm_loss[r];
       reg += reg_loss[r];
     }
-    log << step << '\t' << epoch << '\t' << last << '\t' << hm << '\t' << reg << '\t' << lr << '\n';
+    if (writes) {
+      log << step << '\t' << epoch << '\t' << last << '\t' << hm << '\t' << reg << '\t' << lr
+          << '\n';
+    }
     if (on_step && (step % o.log_every == 0 || step == total)) {
       const double elapsed =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -295,7 +348,7 @@ TrainResult train_detector(const TrainOptions& o, const TrainingData& data,
     }
     const bool epoch_end = step % per_epoch == 0;
     const bool stopping = o.stop_after_steps.has_value() && done_here >= *o.stop_after_steps;
-    if (step % o.checkpoint_every == 0 || epoch_end || stopping || step == total) {
+    if (writes && (step % o.checkpoint_every == 0 || epoch_end || stopping || step == total)) {
       log.flush();
       trainer.save_checkpoint(result.checkpoint,
                               json{{"fingerprint", fingerprint}, {"step", step}}.dump());
@@ -309,6 +362,8 @@ TrainResult train_detector(const TrainOptions& o, const TrainingData& data,
   result.finished = step == total;
   if (result.finished) {
     result.weights = o.out_dir / "weights.mixsupw";
+  }
+  if (result.finished && writes) {
     export_frozen(trainer, result.weights, detectors::kCenterPointPillar,
                   model::config_to_json(o.model));
   }

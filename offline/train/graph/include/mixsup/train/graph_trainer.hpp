@@ -9,6 +9,11 @@
 // gradients are summed in replica order into the shared gradient. Replicas are spread over
 // config.threads threads, and because nothing a replica computes depends on the thread that
 // computes it, the numbers depend on the replica count only, never on the thread count.
+//
+// Several processes (config.exchange, e.g. mpirun): each runs its share of the replicas
+// (dist::local_replicas) and gets the others' gradients, batch statistics and losses through
+// the exchange, then every process sums all R replicas in replica order, so the numbers are
+// those of one process with R replicas, bit for bit (mixsup/train/dist/gradient_exchange.hpp).
 
 #include <cstddef>
 #include <cstdint>
@@ -27,6 +32,10 @@
 
 namespace mixsup::train {
 
+namespace dist {
+class GradientExchange;
+}
+
 struct GraphTrainerConfig {
   int replicas = 2;        // parts of every batch; the numbers depend on this
   int threads = 2;         // threads running the replicas; the numbers do not depend on this
@@ -35,6 +44,9 @@ struct GraphTrainerConfig {
   // total_steps == 0: a constant learning rate of max_lr; otherwise one-cycle over total_steps.
   OneCycleConfig schedule{};
   double max_grad_norm = 0.0;  // global gradient-norm clipping; 0: none
+  // Not owned, must outlive the trainer; null or a size of 1: every replica runs here.
+  // Otherwise `replicas` counts the replicas of all processes and this one runs its own.
+  dist::GradientExchange* exchange = nullptr;
 };
 
 // One tensor of graph.training_params().
@@ -49,7 +61,8 @@ struct GraphParam {
 
 // The loss of one replica. Fills `grads` (one per output node, shaped like the outputs and
 // zeroed) with d loss / d output and returns the replica's loss; the step's loss is the sum over
-// replicas, so normalise by the whole batch. Called concurrently for different replicas.
+// replicas, so normalise by the whole batch. Called concurrently for different replicas, with
+// the replica's index among all processes' replicas (config.exchange).
 using ReplicaLoss = std::function<double(int replica, std::span<const nn::ConstTensor> outputs,
                                          std::span<const nn::Tensor> grads)>;
 
@@ -76,7 +89,8 @@ class GraphTrainer {
   // One optimiser step on a batch given as one GraphInputs per replica (their memory must stay
   // valid during the call): zero gradients, forward / loss / backward of every replica, sum
   // of the replica gradients, running-statistics update, clipping, Adam at the schedule's
-  // learning rate. Returns the loss (sum over replicas, in replica order).
+  // learning rate. Returns the loss (sum over replicas, in replica order). With an exchange,
+  // `replicas` holds this process's replicas (local_replicas()) and every process must call it.
   double step(std::span<const nn::GraphInputs> replicas, const ReplicaLoss& loss);
 
   // The parts of step(), for custom loops and tests. forward_train keeps every activation
@@ -92,6 +106,9 @@ class GraphTrainer {
   void apply_step();
   // A replica's own gradient of parameter `name` (trainable only).
   [[nodiscard]] std::span<const float> replica_gradient(int replica, std::string_view name) const;
+  // The replicas this process runs: [first, first + count) of config.replicas.
+  [[nodiscard]] int first_local_replica() const noexcept { return first_local_; }
+  [[nodiscard]] int local_replicas() const noexcept { return local_count_; }
 
   // Eval form (batch norm with the running statistics), no state change. The views stay valid
   // until the next forward_eval.
@@ -119,6 +136,9 @@ class GraphTrainer {
   void run_forward(Replica& r, const nn::GraphInputs& inputs, bool training);
   [[nodiscard]] Replica& replica(int r) const;
   [[nodiscard]] std::span<const float> value(int index) const;
+  // With an exchange: the other processes' replica gradients, batch statistics and losses
+  // into their replica slots (replica_exchange.cpp).
+  void share_replicas(std::span<double> losses);
 
   nn::Graph graph_;
   GraphTrainerConfig config_;
@@ -130,6 +150,9 @@ class GraphTrainer {
   std::unique_ptr<Adam> adam_;
   std::int64_t steps_ = 0;
   double last_grad_norm_ = 0.0;
+  dist::GradientExchange* exchange_ = nullptr;  // null: alone
+  int first_local_ = 0;
+  int local_count_ = 0;
 };
 
 class CheckpointError : public TrainError {

@@ -17,6 +17,10 @@
 
 namespace mixsup::train {
 
+namespace dist {
+class GradientExchange;
+}
+
 // CenterPoint's losses with two changes, each measured on mixsup's benchmark (see
 // offline/train/README.md): the box loss weighs 1, not 0.25, and the yaw loss forgives a
 // reversed heading (heading_weight 0.3), which about halves the yaw error.
@@ -45,6 +49,10 @@ struct TrainOptions {
   int checkpoint_every = 200;                    // steps; also at the end of every epoch
   int log_every = 10;                            // steps between progress lines
   std::optional<std::int64_t> stop_after_steps;  // stop early (tests; a resumed run goes on)
+  // Several processes (mpirun; not owned, not part of the fingerprint): this one prepares and
+  // runs its share of each batch's replicas, and only rank 0 writes the log, the checkpoints and
+  // the weights. The numbers are those of one process with the same replicas, bit for bit.
+  dist::GradientExchange* exchange = nullptr;
 };
 
 struct StepReport {
@@ -71,7 +79,10 @@ struct TrainResult {
 };
 
 // Resumes from out_dir/checkpoint.bin when it exists and belongs to the same options
-// (otherwise refuses with TrainError rather than mixing two runs).
+// (otherwise refuses with TrainError rather than mixing two runs). With an exchange every rank
+// calls it with the same options and data, and every rank reads the same checkpoint (a shared
+// folder); options or a resume step that differ between ranks throw TrainError on every rank.
+// on_step is called on every rank.
 TrainResult train_detector(const TrainOptions& options, const TrainingData& data,
                            const StepCallback& on_step = {});
 
