@@ -31,3 +31,10 @@ target_include_directories(mixsup_test_golden INTERFACE ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(mixsup_test_golden INTERFACE mixsup::nn)
 set_target_properties(mixsup_test_golden PROPERTIES MIXSUP_ROOM tests)
 add_library(mixsup::test_golden ALIAS mixsup_test_golden)
+
+# Ranks as threads (a GradientExchange without MPI) for the data-parallel tests: header only.
+add_library(mixsup_test_thread_exchange INTERFACE)
+target_include_directories(mixsup_test_thread_exchange INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mixsup_test_thread_exchange INTERFACE mixsup::train_dist)
+set_target_properties(mixsup_test_thread_exchange PROPERTIES MIXSUP_ROOM tests)
+add_library(mixsup::test_thread_exchange ALIAS mixsup_test_thread_exchange)

@@ -59,3 +59,18 @@ add_test(NAME cli.detector
                  "-DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR}" -DWORK=${_work}/detector
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/detector.cmake)
 set_tests_properties(cli.detector PROPERTIES LABELS offline TIMEOUT 900)
+
+# mpirun -np N mixsup train (issue 27, section 3), where the build has MPI: the numbers of one
+# process bit for bit, exact resume, and a failing rank ending the job. As root, OpenMPI wants
+# the two ALLOW variables; --oversubscribe lets 4 ranks share fewer cores.
+if(MIXSUP_WITH_MPI AND MPIEXEC_EXECUTABLE AND NOT CMAKE_CROSSCOMPILING)
+  foreach(mode exact resume fails)
+    add_test(NAME cli.mpi_${mode}
+             COMMAND ${CMAKE_COMMAND} -DMIXSUP=$<TARGET_FILE:mixsup> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+                     -DNUMPROC_FLAG=${MPIEXEC_NUMPROC_FLAG}
+                     -DMODE=${mode} -DWORK=${_work}/mpi_${mode}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi_train.cmake)
+    set_tests_properties(cli.mpi_${mode} PROPERTIES LABELS "offline;mpi" TIMEOUT 180
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;ASAN_OPTIONS=detect_leaks=0")
+  endforeach()
+endif()

@@ -22,3 +22,10 @@ mixsup_test(train_graph_test
        mixsup::test_golden
   LABELS offline)
 add_subdirectory(loop)
+
+# offline/train/dist: the replica split over ranks and the exchange (ranks as threads; the
+# mpirun tests are tests/offline/cli's cli.mpi_*).
+mixsup_test(train_dist_test
+  SOURCES dist/gradient_exchange_test.cpp
+  DEPS mixsup::train_dist mixsup::test_thread_exchange mixsup::test_threads
+  LABELS offline)

@@ -3,7 +3,7 @@
 mixsup_test(train_loop_test
   SOURCES train_loop_test.cpp
   DEPS mixsup::train_loop mixsup::model mixsup::detectors mixsup::eval mixsup::sim
-       mixsup::labels mixsup::test_threads
+       mixsup::labels mixsup::test_threads mixsup::test_thread_exchange
   LABELS offline
   LONG TrainLoop.OverfitsAFewFramesToAHighAp)
 

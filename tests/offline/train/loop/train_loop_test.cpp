@@ -1,9 +1,12 @@
 #include "mixsup/train/loop/train_loop.hpp"
 
+#include <exception>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -13,6 +16,7 @@
 #include "mixsup/labels/label_set.hpp"
 #include "mixsup/model/detector_file.hpp"
 #include "mixsup/sim/sensor.hpp"
+#include "mixsup/testing/thread_exchange.hpp"
 #include "mixsup/testing/threads.hpp"
 #include "mixsup/train/error.hpp"
 #include "mixsup/train/loop/training_data.hpp"
@@ -131,6 +135,82 @@ TEST(TrainLoop, StoppedAndResumedRunEqualsAStraightRun) {
   ASSERT_TRUE(b2.finished);
   EXPECT_EQ(b2.last_loss, a.last_loss);
   EXPECT_EQ(bytes(a.weights), bytes(b2.weights)) << "weights differ after resume";
+}
+
+// Trains with each rank of a ThreadGroup on its own thread; the first exception, if any.
+std::exception_ptr train_on_ranks(int ranks, const std::function<TrainOptions(int)>& make) {
+  testing::ThreadGroup group(ranks);
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(ranks));
+  std::vector<std::thread> threads;
+  for (int r = 0; r < ranks; ++r) {
+    threads.emplace_back([&, r] {
+      try {
+        TrainOptions o = make(r);
+        o.exchange = &group.rank(r);
+        (void)train_detector(o, data().training);
+      } catch (...) {
+        errors[static_cast<std::size_t>(r)] = std::current_exception();
+        group.give_up();
+      }
+    });
+  }
+  for (std::thread& t : threads) {
+    t.join();
+  }
+  for (const std::exception_ptr& e : errors) {
+    if (e) {
+      return e;
+    }
+  }
+  return nullptr;
+}
+
+// Without MPI (the sanitizer and cross builds may have none): the cli.mpi_* tests run the same
+// through mpirun.
+TEST(TrainLoop, RanksWriteTheFilesOfOneProcessWithTheSameReplicas) {
+  MIXSUP_REQUIRE_THREADS();
+  for (const int replicas : {2, 4}) {
+    const auto with = [&](const fs::path& out) {
+      TrainOptions o = options(out);
+      o.replicas = replicas;
+      o.batch_size = replicas;
+      o.epochs = 2;
+      o.threads = 1;
+      return o;
+    };
+    const fs::path one = fresh_dir("one_" + std::to_string(replicas));
+    ASSERT_TRUE(train_detector(with(one), data().training).finished);
+    for (const int ranks : {2, 4}) {
+      if (ranks > replicas) {
+        continue;
+      }
+      const fs::path split = fresh_dir("ranks_" + std::to_string(ranks));
+      const std::exception_ptr e = train_on_ranks(ranks, [&](int) { return with(split); });
+      ASSERT_FALSE(e) << ranks << " ranks threw";
+      for (const char* f : {"checkpoint.bin", "train_log.tsv", "weights.mixsupw"}) {
+        EXPECT_EQ(bytes(one / f), bytes(split / f))
+            << f << " of " << ranks << " ranks differs from one process, " << replicas
+            << " replicas";
+      }
+    }
+  }
+}
+
+TEST(TrainLoop, RanksRefuseOptionsThatDifferBetweenThem) {
+  MIXSUP_REQUIRE_THREADS();
+  const fs::path out = fresh_dir("ranks_differ");
+  const std::exception_ptr e = train_on_ranks(2, [&](int rank) {
+    TrainOptions o = options(out);
+    o.max_lr = rank == 0 ? 1e-3 : 2e-3;
+    return o;
+  });
+  ASSERT_TRUE(e);
+  try {
+    std::rethrow_exception(e);
+  } catch (const TrainError& t) {
+    EXPECT_NE(std::string(t.what()).find("differs between ranks"), std::string::npos) << t.what();
+  }
+  EXPECT_FALSE(fs::exists(out / "checkpoint.bin"));
 }
 
 TEST(TrainLoop, RefusesACheckpointOfOtherOptions) {
