@@ -82,7 +82,8 @@ void GraphTrainer::share_replicas(std::span<double> losses) {
     block += params_[static_cast<std::size_t>(p)].value.size() * sizeof(float);
   }
   const auto local = static_cast<std::size_t>(local_count_);
-  std::vector<std::byte> mine(block * local);
+  std::vector<std::byte>& mine = sent_;
+  mine.resize(block * local);
   for (std::size_t j = 0; j < local; ++j) {
     const std::size_t r = static_cast<std::size_t>(first_local_) + j;
     const Replica& rep = *replicas_[r];
@@ -106,7 +107,8 @@ void GraphTrainer::share_replicas(std::span<double> losses) {
       w.put(std::span<const float>(rep.param_grad[static_cast<std::size_t>(p)]));
     }
   }
-  std::vector<std::byte> all(mine.size() * static_cast<std::size_t>(exchange_->size()));
+  std::vector<std::byte>& all = received_;
+  all.resize(mine.size() * static_cast<std::size_t>(exchange_->size()));
   exchange_->allgather(mine, all);
   // Rank k's blocks are replicas k * local ... (k + 1) * local - 1: global replica order.
   for (std::size_t r = 0; r < replicas_.size(); ++r) {

@@ -151,6 +151,8 @@ class GraphTrainer {
   std::int64_t steps_ = 0;
   double last_grad_norm_ = 0.0;
   dist::GradientExchange* exchange_ = nullptr;  // null: alone
+  std::vector<std::byte> sent_;      // this rank's replica blocks, kept: a step reuses the pages
+  std::vector<std::byte> received_;  // every rank's
   int first_local_ = 0;
   int local_count_ = 0;
 };
