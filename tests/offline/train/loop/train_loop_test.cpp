@@ -7,6 +7,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <unistd.h>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -69,7 +70,9 @@ const Data& data() {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("mixsup_train_loop_" + name);
+  // The pid keeps two builds' runs (worktrees, CI beside a developer) out of each other's way.
+  const fs::path p =
+      fs::temp_directory_path() / ("mixsup_train_loop_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(p);
   return p;
 }
