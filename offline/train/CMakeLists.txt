@@ -49,14 +49,16 @@ if(MIXSUP_MPI AND NOT CMAKE_CROSSCOMPILING)
     message(STATUS "mixsup: no MPI (libopenmpi-dev): training runs as one process")
   endif()
 endif()
+# EXCLUDE_FROM_ALL: built for the mixsup program that links it, and no library a package would
+# ship, so such a package needs no MPI to be found.
 if(MIXSUP_WITH_MPI)
-  mixsup_library(mixsup_train_world ROOM offline
+  mixsup_library(mixsup_train_world ROOM offline EXCLUDE_FROM_ALL
     INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/dist/include
     SOURCES dist/src/world_mpi.cpp
     DEPS mixsup::train_dist
     PRIVATE_DEPS MPI::MPI_CXX)
 else()
-  mixsup_library(mixsup_train_world ROOM offline
+  mixsup_library(mixsup_train_world ROOM offline EXCLUDE_FROM_ALL
     INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/dist/include
     SOURCES dist/src/world_local.cpp
     DEPS mixsup::train_dist)
