@@ -7,9 +7,10 @@
 source "$(dirname "$0")/lib.sh"
 make_data 6
 
-# Every frame must be detected, so the replay leaves the node time for each: a sanitized build
-# runs the network several times slower than the 200 ms of 5 Hz.
-rate=5
+# Every frame must be detected, so the replay leaves the node time for each: 500 ms, ten times
+# the dev build's network, since ctest runs other tests beside this one (at 5 Hz a loaded host
+# dropped a frame); a sanitized build runs the network several times slower still.
+rate=2
 [ "${SANITIZED:-0}" = 1 ] && rate=1
 
 # run TAG LAYOUT NODE-OPTIONS...: one node, listen and replay; results in $WORK/TAG.
