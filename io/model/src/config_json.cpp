@@ -94,6 +94,15 @@ void read(const json& j, MissingSizePrior missing_prior, detectors::Config& c) {
     const json* v = top.raw(key);
     return v != nullptr ? *v : kEmpty;
   };
+  if (const json* a = top.raw("architecture"); a != nullptr) {
+    if (*a == detectors::kCenterPointPillar) {
+      c.architecture = detectors::Architecture::centerpoint_pillar;
+    } else if (*a == detectors::kAnchorPillar) {
+      c.architecture = detectors::Architecture::anchor_pillar;
+    } else {
+      throw ConfigError("architecture: expected \"centerpoint-pillar\" or \"anchor-pillar\"");
+    }
+  }
   Fields g(sub("grid"), "grid");
   g.get("x_min", c.grid.x_min);
   g.get("x_max", c.grid.x_max);
@@ -189,6 +198,10 @@ std::string config_to_json(const detectors::Config& c) {
   // Written only when on, so the configs of models without it keep their bytes.
   if (c.backbone.direction_bins != 0) {
     j["backbone"]["direction_bins"] = c.backbone.direction_bins;
+  }
+  // Likewise only for anchor-pillar: an absent field is centerpoint-pillar.
+  if (c.architecture != detectors::Architecture::centerpoint_pillar) {
+    j["architecture"] = std::string(detectors::architecture_name(c.architecture));
   }
   // Likewise only when not KITTI's 1.73 m, which a config without it means.
   if (c.sensor.mount_height != detectors::SensorFrame{}.mount_height) {

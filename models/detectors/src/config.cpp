@@ -17,6 +17,10 @@ bool whole_cells(float min, float max, float pillar) noexcept {
 
 }  // namespace
 
+std::string_view architecture_name(Architecture a) noexcept {
+  return a == Architecture::anchor_pillar ? kAnchorPillar : kCenterPointPillar;
+}
+
 int PillarGrid::width() const noexcept {
   return cells(x_min, x_max, pillar);
 }
@@ -32,6 +36,10 @@ int Config::head_height() const noexcept {
 }
 
 std::string_view validate(const Config& config) noexcept {
+  if (config.architecture != Architecture::centerpoint_pillar &&
+      config.architecture != Architecture::anchor_pillar) {
+    return "architecture: expected centerpoint-pillar or anchor-pillar";
+  }
   const PillarGrid& g = config.grid;
   for (float v : {g.x_min, g.x_max, g.y_min, g.y_max, g.z_min, g.z_max, g.pillar}) {
     if (!std::isfinite(v)) {
@@ -70,6 +78,10 @@ std::string_view validate(const Config& config) noexcept {
   }
   widths_ok = widths_ok && b.box_head_channels >= 0 && b.box_head_channels <= 1024;
   widths_ok = widths_ok && (b.direction_bins == 0 || b.direction_bins == 2);
+  // SECOND's residual yaw is only known up to its sign; the anchor head always has bins.
+  if (config.architecture == Architecture::anchor_pillar && b.direction_bins != 2) {
+    return "backbone: anchor-pillar needs direction_bins 2";
+  }
   if (!widths_ok || b.pfn_channels > 1024 || b.head_channels > 1024) {
     return "backbone: channel counts must be in [1, 1024] and conv counts >= 0";
   }

@@ -71,6 +71,26 @@ TEST(ConfigJson, DirectionBinsRoundTripAndAreWrittenOnlyWhenOn) {
   EXPECT_NE(config_from_json(R"({"backbone": {"direction_bins": 3}})", back), "");
 }
 
+TEST(ConfigJson, TheArchitectureRoundTripsAndIsWrittenOnlyForAnchorPillar) {
+  detectors::Config c = unusual();
+  EXPECT_EQ(config_to_json(c).find("architecture"), std::string::npos);  // old bytes kept
+  c.architecture = detectors::Architecture::anchor_pillar;
+  c.backbone.direction_bins = 2;
+  EXPECT_NE(config_to_json(c).find("\"anchor-pillar\""), std::string::npos);
+  detectors::Config back;
+  ASSERT_EQ(config_from_json(config_to_json(c), back), "");
+  EXPECT_EQ(back.architecture, detectors::Architecture::anchor_pillar);
+  EXPECT_TRUE(same(c, back));
+  ASSERT_EQ(config_from_json("{}", back), "");
+  EXPECT_EQ(back.architecture, detectors::Architecture::centerpoint_pillar);
+  ASSERT_EQ(config_from_json(R"({"architecture": "centerpoint-pillar"})", back), "");
+  EXPECT_EQ(back.architecture, detectors::Architecture::centerpoint_pillar);
+  EXPECT_NE(config_from_json(R"({"architecture": "pointrcnn"})", back).find("architecture"),
+            std::string::npos);
+  // anchor-pillar without its direction output is refused by validate().
+  EXPECT_NE(config_from_json(R"({"architecture": "anchor-pillar"})", back), "");
+}
+
 TEST(ConfigJson, SensorMountHeightRoundTripsAndIsWrittenOnlyWhenNotKittis) {
   detectors::Config c = unusual();
   EXPECT_EQ(config_to_json(c).find("sensor"), std::string::npos);  // old bytes kept

@@ -1,7 +1,8 @@
 #pragma once
-// The centerpoint-pillar detector's configuration: everything the network, its pre-processing
-// (pillarisation) and its post-processing (decoding, NMS) need. The frozen-weights file stores
-// it (io/model writes it as JSON), so a runtime rebuilds exactly the trained network.
+// The pillar detectors' configuration (centerpoint-pillar, anchor-pillar): everything the network,
+// its pre-processing (pillarisation) and its post-processing (decoding, NMS) need. The
+// frozen-weights file stores it (io/model writes it as JSON), so a runtime rebuilds exactly the
+// trained network.
 //
 // Why these defaults: on this 2-core host the default forward must take <= 25 ms on one core
 // (issue 5), and a 3x3 convolution costs 18 * c_in * c_out FLOP per output pixel. At the
@@ -18,6 +19,13 @@
 namespace mixsup::detectors {
 
 inline constexpr std::string_view kCenterPointPillar = "centerpoint-pillar";
+inline constexpr std::string_view kAnchorPillar = "anchor-pillar";
+
+// Both families share the pillar encoder and the backbone; they differ in the head, its
+// decoding and the training assignment. A config without the field is centerpoint-pillar, so
+// every file written before anchor-pillar existed keeps its meaning.
+enum class Architecture : std::uint8_t { centerpoint_pillar, anchor_pillar };
+[[nodiscard]] std::string_view architecture_name(Architecture a) noexcept;
 inline constexpr int kNumClasses = 3;  // io::ObjectClass order: car, pedestrian, cyclist
 inline constexpr int kPointFeatures =
     9;  // x y z i, offsets to pillar mean (3), to pillar centre (2)
@@ -101,7 +109,28 @@ struct SensorFrame {
   float mount_height = 1.73F;
 };
 
+// anchor-pillar's anchors (SECOND on KITTI): per head cell, per class, two rotations, so
+// kAnchorsPerCell anchors ordered class-major (anchor a: class a / 2, rotation a % 2). Their sizes
+// are decode.size_prior, PointPillars' KITTI anchor sizes (car 3.9 x 1.6 x 1.56, pedestrian
+// 0.8 x 0.6 x 1.73, cyclist 1.76 x 0.6 x 1.73). KITTI's anchors sit at z = -1.78 (car) in the
+// Velodyne frame, an object standing on a road 1.73 m below the sensor; this project's frame has
+// the road at z = -sensor.mount_height too (SensorFrame), so an anchor's centre is
+// -mount_height + h / 2: the class's box resting on the road, wherever the sensor is mounted.
+inline constexpr int kAnchorRotations = 2;  // yaw 0 and pi / 2
+inline constexpr int kAnchorsPerCell = kNumClasses * kAnchorRotations;
+inline constexpr int kAnchorResiduals = 7;  // SECOND's encoding, see decode.hpp
+// SECOND's box-label IoU thresholds per class (KITTI): matched at or above, unmatched below,
+// between ignored. Training constants: they do not change the network, so they are not stored
+// with the weights.
+inline constexpr std::array<float, kNumClasses> kAnchorMatched = {0.6F, 0.5F, 0.5F};
+inline constexpr std::array<float, kNumClasses> kAnchorUnmatched = {0.45F, 0.35F, 0.35F};
+// MixSup's box-cluster IoU thresholds (docs/method.md section 4): positive at or above, ignored
+// from the second up to the first, no say below the second.
+inline constexpr std::array<float, kNumClasses> kClusterPositive = {0.8F, 0.6F, 0.6F};
+inline constexpr std::array<float, kNumClasses> kClusterNegative = {0.1F, 0.15F, 0.15F};
+
 struct Config {
+  Architecture architecture = Architecture::centerpoint_pillar;
   PillarGrid grid{};
   SensorFrame sensor{};
   Capacity capacity{};
