@@ -8,7 +8,8 @@ namespace mixsup::detectors {
 
 nn::Graph build_graph(const Config& config) {
   if (const std::string_view problem = validate(config); !problem.empty()) {
-    throw std::invalid_argument("centerpoint-pillar config: " + std::string(problem));
+    throw std::invalid_argument(std::string(architecture_name(config.architecture)) +
+                                " config: " + std::string(problem));
   }
   const Backbone& b = config.backbone;
   nn::Graph g;
@@ -35,9 +36,28 @@ nn::Graph build_graph(const Config& config) {
   const int shared = g.conv2d("head.shared", neck, b.head_channels, 3, 1, bn);
   const nn::LayerOptions logits{
       .bias = true, .batch_norm = false, .activation = nn::Activation::none};
+  const auto box_features = [&] {
+    return b.box_head_channels > 0 ? g.conv2d("head.box", neck, b.box_head_channels, 3, 1, bn)
+                                   : shared;
+  };
+  if (config.architecture == Architecture::anchor_pillar) {
+    // Why one logit per anchor rather than OpenPCDet AnchorHeadSingle's anchors x classes:
+    // SECOND's per-class assigner only ever marks an anchor positive for its own class (a car
+    // anchor never learns "pedestrian"), so the other classes' channels would only ever see
+    // negatives. 1x1 outputs as SECOND's head; the 3x3 shared convolution gives the context.
+    nn::LayerOptions cls = logits;
+    cls.bias_init = kAnchorPriorBias;
+    g.mark_output(g.conv2d(std::string(kAnchorClassOutput), shared, kAnchorsPerCell, 1, 1, cls));
+    const int box = box_features();
+    g.mark_output(g.conv2d(std::string(kAnchorBoxOutput), box, kAnchorsPerCell * kAnchorResiduals,
+                           1, 1, logits));
+    g.mark_output(
+        g.conv2d(std::string(kAnchorDirectionOutput), box, kAnchorsPerCell * 2, 1, 1, logits));
+    return g;
+  }
+  // centerpoint-pillar's node order is that of the shipped weights and the golden runs.
   g.mark_output(g.conv2d(std::string(kHeatmapOutput), shared, kNumClasses, 3, 1, logits));
-  const int box =
-      b.box_head_channels > 0 ? g.conv2d("head.box", neck, b.box_head_channels, 3, 1, bn) : shared;
+  const int box = box_features();
   g.mark_output(g.conv2d(std::string(kRegressionOutput), box, kRegressionChannels, 3, 1, logits));
   if (b.direction_bins == 2) {
     g.mark_output(g.conv2d(std::string(kDirectionOutput), box, 2, 3, 1, logits));

@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "mixsup/detectors/anchor_decode.hpp"
 #include "mixsup/detectors/architecture.hpp"
 
 namespace mixsup::detectors {
@@ -24,14 +25,19 @@ std::size_t output_index(const nn::Graph& graph, std::string_view name) {
       return i;
     }
   }
-  throw std::invalid_argument("centerpoint-pillar graph has no output \"" + std::string(name) +
-                              "\"");
+  throw std::invalid_argument("the detector graph has no output \"" + std::string(name) + "\"");
 }
 
 }  // namespace
 
 Inference::Inference(const Config& config, nn::Graph graph)
     : config_(config), graph_(std::move(graph), capacity_of(config)) {
+  if (config_.architecture == Architecture::anchor_pillar) {
+    heatmap_index_ = output_index(graph_.graph(), kAnchorClassOutput);
+    regression_index_ = output_index(graph_.graph(), kAnchorBoxOutput);
+    direction_index_ = output_index(graph_.graph(), kAnchorDirectionOutput);
+    return;
+  }
   heatmap_index_ = output_index(graph_.graph(), kHeatmapOutput);
   regression_index_ = output_index(graph_.graph(), kRegressionOutput);
   if (config_.backbone.direction_bins == 2) {
@@ -98,6 +104,10 @@ nn::ConstTensor Inference::direction() const noexcept {
 }
 
 DecodeResult Inference::postprocess(const InferenceBuffers& buffers) noexcept {
+  if (config_.architecture == Architecture::anchor_pillar) {
+    return decode_anchors(config_, heatmap(), regression(), direction(), buffers.decode,
+                          buffers.detections);
+  }
   return decode(config_, heatmap(), regression(), direction(), buffers.decode, buffers.detections);
 }
 

@@ -1,5 +1,6 @@
 mixsup_test(detectors_test
   SOURCES
+    anchor_test.cpp
     architecture_test.cpp
     clean_test.cpp
     config_test.cpp

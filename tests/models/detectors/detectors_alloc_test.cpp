@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "mixsup/detectors/anchor_decode.hpp"
 #include "mixsup/detectors/clean.hpp"
 #include "mixsup/detectors/decode.hpp"
 #include "mixsup/detectors/pillarize.hpp"
@@ -98,6 +99,58 @@ TEST_F(DetectorsAllocTest, PillarizeAndDecodeAllocateNothing) {
   EXPECT_GT(dr.count, 0U);
   EXPECT_GT(cleaned, 0U);
   EXPECT_LE(cleaned, dr.count);
+}
+
+TEST_F(DetectorsAllocTest, AnchorDecodeAllocatesNothing) {
+  Config config;  // the default grid: 80 x 80 cells of 6 anchors
+  config.architecture = Architecture::anchor_pillar;
+  config.backbone.direction_bins = 2;
+  const std::ptrdiff_t h = config.head_height();
+  const std::ptrdiff_t w = config.head_width();
+  nn::AlignedBuffer cls(static_cast<std::size_t>(h * w * kAnchorsPerCell));
+  nn::AlignedBuffer res(static_cast<std::size_t>(h * w * kAnchorsPerCell * kAnchorResiduals));
+  nn::AlignedBuffer dir(static_cast<std::size_t>(h * w * kAnchorsPerCell * 2));
+  for (std::size_t i = 0; i < cls.size(); ++i) {  // many anchors above the threshold
+    cls[i] = std::sin(0.37F * static_cast<float>(i)) * 3.0F;
+  }
+  for (std::size_t i = 0; i < res.size(); ++i) {
+    res[i] = 0.3F * std::cos(0.11F * static_cast<float>(i));
+  }
+  for (std::size_t i = 0; i < dir.size(); ++i) {
+    dir[i] = std::sin(0.23F * static_cast<float>(i));
+  }
+  nn::ConstTensor ct;
+  nn::ConstTensor rt;
+  nn::ConstTensor dt;
+  ASSERT_EQ(nn::make_view(std::as_const(cls).span(), {1, h, w, kAnchorsPerCell}, ct),
+            nn::Status::ok);
+  ASSERT_EQ(
+      nn::make_view(std::as_const(res).span(), {1, h, w, kAnchorsPerCell * kAnchorResiduals}, rt),
+      nn::Status::ok);
+  ASSERT_EQ(nn::make_view(std::as_const(dir).span(), {1, h, w, kAnchorsPerCell * 2}, dt),
+            nn::Status::ok);
+  const std::size_t n = decode_scratch_sizes(config).candidates;
+  std::vector<float> logits(n), scores(n);
+  std::vector<std::int32_t> classes(n), pixels(n), order(n), nms_order(n), keep(n);
+  std::vector<geometry::Box> boxes(n);
+  std::vector<geometry::BevFootprint> footprints(n);
+  std::vector<Detection> out(static_cast<std::size_t>(config.decode.post_max));
+  HeapCounts counts;
+  DecodeResult dr;
+  {
+    CountHeapCalls scope;
+    for (int rep = 0; rep < 3; ++rep) {
+      dr = decode_anchors(
+          config, ct, rt, dt,
+          {logits, classes, pixels, order, boxes, scores, nms_order, keep, footprints}, out);
+    }
+    counts = scope.counts();
+  }
+  EXPECT_EQ(counts.allocations, 0U);
+  EXPECT_EQ(counts.frees, 0U);
+  EXPECT_EQ(dr.status, nn::Status::ok);
+  EXPECT_GT(dr.candidates, n) << "the pre_max cut must have been exercised";
+  EXPECT_GT(dr.count, 0U);
 }
 
 }  // namespace

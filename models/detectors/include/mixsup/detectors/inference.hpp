@@ -1,5 +1,6 @@
 #pragma once
-// One frame through a frozen centerpoint-pillar model: pillarise, run the network, decode.
+// One frame through a frozen pillar detector (either architecture): pillarise, run the
+// network, decode (decode() or decode_anchors() by the config's architecture).
 // `mixsup detect` and the in-vehicle runtime both run frames through this class, so their
 // detections agree by construction (and a test checks it). The caller owns all per-frame
 // memory: InferenceStorage below for offline use, the runtime's arena in the vehicle.
@@ -61,7 +62,8 @@ class Inference {
   [[nodiscard]] InferenceResult run(std::span<const geometry::Point> points,
                                     const InferenceBuffers& buffers) noexcept;
 
-  // The raw head outputs of the last network() call (logits {1,h,w,3}, regression {1,h,w,8}).
+  // The raw head outputs of the last network() call (logits {1,h,w,3}, regression {1,h,w,8});
+  // for anchor-pillar its class logits, residuals and direction logits (architecture.hpp).
   [[nodiscard]] nn::ConstTensor heatmap() const noexcept;
   [[nodiscard]] nn::ConstTensor regression() const noexcept;
   // {1,h,w,2} direction logits, or empty when the model has no direction output.
@@ -73,7 +75,7 @@ class Inference {
   nn::FrozenGraph graph_;
   std::size_t heatmap_index_ = 0;
   std::size_t regression_index_ = 1;
-  std::size_t direction_index_ = 0;  // meaningful when config_.backbone.direction_bins == 2
+  std::size_t direction_index_ = 0;  // meaningful when the config's direction_bins == 2
 };
 
 // Heap-owned buffers of the sizes an Inference needs (offline tools and tests).
