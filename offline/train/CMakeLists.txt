@@ -16,6 +16,9 @@ add_library(mixsup::train_nn ALIAS mixsup_train_nn)
 mixsup_library(mixsup_train_assign ROOM offline
   INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/assign/include
   SOURCES
+    assign/src/anchor_assign.cpp
+    assign/src/anchor_loss.cpp
+    assign/src/anchor_point_counts.cpp
     assign/src/assign.cpp
     assign/src/augment.cpp
     assign/src/bev_index.cpp

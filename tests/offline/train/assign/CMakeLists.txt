@@ -1,6 +1,8 @@
 # offline/train/assign: MixSup assignment, losses (finite differences) and augmentation.
 mixsup_test(train_assign_test
   SOURCES
+    anchor_assign_test.cpp
+    anchor_loss_test.cpp
     assign_test.cpp
     augment_test.cpp
     gt_database_test.cpp
