@@ -24,16 +24,28 @@ weights::Error load_frozen_detector(const std::filesystem::path& path, FrozenDet
                                     weights::LoadOptions options) noexcept {
   try {
     FrozenDetector d;
-    weights::Expectation expect;
-    expect.architecture = std::string(detectors::kCenterPointPillar);
+    // Either family; the header's name must then be the one its config describes.
+    const weights::Expectation expect;
     if (weights::Error e = weights::load_weights(path, expect, d.file, options); !e.ok()) {
       return e;
     }
     const std::string where = path.string();
+    const std::string& name = d.file.architecture();
+    if (name != detectors::kCenterPointPillar && name != detectors::kAnchorPillar) {
+      return {weights::ErrorCode::architecture_mismatch,
+              where + ": architecture \"" + name + "\", expected \"" +
+                  std::string(detectors::kCenterPointPillar) + "\" or \"" +
+                  std::string(detectors::kAnchorPillar) + "\""};
+    }
     if (std::string problem =
             config_from_json(d.file.config_json(), d.config, MissingSizePrior::unit_prior);
         !problem.empty()) {
       return {weights::ErrorCode::bad_config, where + ": config: " + problem};
+    }
+    if (name != detectors::architecture_name(d.config.architecture)) {
+      return {weights::ErrorCode::architecture_mismatch,
+              where + ": the header says \"" + name + "\" but the config describes \"" +
+                  std::string(detectors::architecture_name(d.config.architecture)) + "\""};
     }
     d.graph = detectors::build_graph(d.config);
     for (const nn::ParamSpec& p : d.graph.frozen_params()) {

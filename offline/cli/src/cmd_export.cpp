@@ -32,7 +32,7 @@ void run_export(const ExportArgs& a) {
   const std::filesystem::path checkpoint =
       a.checkpoint.empty() ? run / "checkpoint.bin" : std::filesystem::path(a.checkpoint);
   (void)trainer.load_checkpoint(checkpoint);
-  train::export_frozen(trainer, a.out, detectors::kCenterPointPillar,
+  train::export_frozen(trainer, a.out, detectors::architecture_name(config.architecture),
                        model::config_to_json(config));
   std::printf("exported %s (step %lld) to %s\n", checkpoint.string().c_str(),
               static_cast<long long>(trainer.steps_done()), a.out.c_str());

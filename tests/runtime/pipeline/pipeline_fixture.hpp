@@ -1,7 +1,7 @@
 #pragma once
-// Shared by the pipeline suites: a tiny centerpoint-pillar config (12.8 m x 12.8 m, 8 channels)
-// so a thousand frames take a moment, a weights file of it with seeded random (Kaiming) weights
-// written by the offline exporter, and seeded synthetic frames.
+// Shared by the pipeline suites: a tiny centerpoint-pillar config (and its anchor-pillar twin)
+// (12.8 m x 12.8 m, 8 channels) so a thousand frames take a moment, a weights file of it with
+// seeded random (Kaiming) weights written by the offline exporter, and seeded synthetic frames.
 
 #include <cstdint>
 #include <filesystem>
@@ -41,6 +41,16 @@ inline detectors::Config tiny_config() {
   return c;
 }
 
+// The same network with anchor-pillar's head. Its class logits start at the 0.01 prior, so the
+// threshold is lower still.
+inline detectors::Config tiny_anchor_config() {
+  detectors::Config c = tiny_config();
+  c.architecture = detectors::Architecture::anchor_pillar;
+  c.backbone.direction_bins = 2;
+  c.decode.score_threshold = 0.02F;
+  return c;
+}
+
 // A weights file of `config` with seeded random weights, as `mixsup export` writes it.
 inline std::filesystem::path write_random_weights(const detectors::Config& config,
                                                   const std::string& stem, std::uint64_t seed) {
@@ -52,7 +62,8 @@ inline std::filesystem::path write_random_weights(const detectors::Config& confi
   tc.threads = 1;
   tc.seed = seed;
   const train::GraphTrainer trainer(detectors::build_graph(config), tc);
-  train::export_frozen(trainer, path, detectors::kCenterPointPillar, model::config_to_json(config));
+  train::export_frozen(trainer, path, detectors::architecture_name(config.architecture),
+                       model::config_to_json(config));
   return path;
 }
 

@@ -104,8 +104,8 @@ struct Result {
   PipelineCounts counts;
 };
 
-Result run(bool sabotage, bool paced = false) {
-  const detectors::Config config = testing::tiny_config();
+Result run(bool sabotage, bool paced = false,
+           const detectors::Config& config = testing::tiny_config()) {
   const std::filesystem::path path = testing::write_random_weights(config, "hot-path", 5);
   model::FrozenDetector model;
   EXPECT_TRUE(model::load_frozen_detector(path, model).ok());
@@ -116,6 +116,9 @@ Result run(bool sabotage, bool paced = false) {
   // The node's output step with every part switched on, the cap below post_max (16).
   pc.output = {
       .min_score = 0.5F, .duplicate_distance = 0.5F, .duplicate_iou = 0.3F, .max_objects = 3};
+  if (config.architecture == detectors::Architecture::anchor_pillar) {
+    pc.output.min_score = 0.05F;  // its random class logits start at the 0.01 prior
+  }
   std::unique_ptr<Pipeline> p;
   const StartError e = Pipeline::create(std::move(model), pc, p);
   EXPECT_TRUE(e.ok()) << e.message;
@@ -262,6 +265,28 @@ TEST(PipelineHotPathTest, PacedFramesBlockBetweenFramesWithoutHeapOrMutex) {
               static_cast<unsigned long long>(kCounted),
               static_cast<unsigned long long>(r.sleeps_in_window),
               static_cast<unsigned long long>(r.counts.host_wait_sleeps));
+}
+
+// The anchor family's decoder (every anchor a candidate, residual decoding, per-class NMS) on
+// the same worker: the same proof.
+TEST(PipelineHotPathTest, AnchorPillarFramesOnTheWorkerTakeNoHeapAndNoMutex) {
+  MIXSUP_REQUIRE_THREADS();
+  const Result r = run(false, false, testing::tiny_anchor_config());
+  if (mixsup::testing::counting_available()) {
+    EXPECT_EQ(r.worker_allocations, 0U);
+    EXPECT_EQ(r.worker_frees, 0U);
+    EXPECT_EQ(r.host_allocations, 0U);
+    EXPECT_EQ(r.host_frees, 0U);
+  }
+  if (mixsup::testing::mutex_counting_available()) {
+    EXPECT_EQ(r.worker_locks, 0U);
+    EXPECT_EQ(r.host_locks, 0U);
+  }
+  const PipelineCounts& c = r.counts;
+  EXPECT_GE(c.base.frames_processed, kWarmup + kCounted);
+  EXPECT_EQ(c.frames_network_failed, 0U);
+  EXPECT_GT(c.detections_out, 0U);
+  std::printf("%s", format(c).c_str());
 }
 
 }  // namespace

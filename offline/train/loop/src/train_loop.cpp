@@ -364,7 +364,7 @@ TrainResult train_detector(const TrainOptions& o, const TrainingData& data,
     result.weights = o.out_dir / "weights.mixsupw";
   }
   if (result.finished && writes) {
-    export_frozen(trainer, result.weights, detectors::kCenterPointPillar,
+    export_frozen(trainer, result.weights, detectors::architecture_name(o.model.architecture),
                   model::config_to_json(o.model));
   }
   return result;

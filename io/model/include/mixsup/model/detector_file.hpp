@@ -1,5 +1,6 @@
 #pragma once
-// A frozen centerpoint-pillar model: loads a weights file, checks its architecture name, reads
+// A frozen pillar detector (centerpoint-pillar or anchor-pillar): loads a weights file, checks
+// that its architecture name is one of them and the one its config describes, reads
 // its config, rebuilds the graph and checks that the file holds every frozen tensor of that
 // graph with its shape. The runtime and `mixsup detect` both start here.
 
@@ -18,9 +19,10 @@ struct FrozenDetector {
   weights::WeightsFile file;
 };
 
-// Errors as values (start-up code of the runtime): architecture_mismatch for another
-// architecture, bad_config for an unreadable or invalid config, missing_tensor / wrong_shape
-// when the tensors do not fit the config's graph. `out` is left as it was on failure.
+// Errors as values (start-up code of the runtime): architecture_mismatch for an unknown
+// architecture or one its config contradicts, bad_config for an unreadable or invalid config,
+// missing_tensor / wrong_shape when the tensors do not fit the config's graph. `out` is left as it
+// was on failure.
 [[nodiscard]] weights::Error load_frozen_detector(const std::filesystem::path& path,
                                                   FrozenDetector& out,
                                                   weights::LoadOptions options = {}) noexcept;
