@@ -42,6 +42,7 @@ struct TrainArgs {
   std::int64_t stop_after = 0;
   bool direction = false;
   float mount_height = 0.0F;
+  std::string architecture;
 };
 
 std::string clock_text(double s) {
@@ -76,6 +77,12 @@ void train_on(TrainArgs& a, train::dist::World& world) {
   const InjectedFailure fail = injected_failure();
   if (!a.config.empty()) {
     o.model = read_model_config(a.config);
+  }
+  if (a.architecture == detectors::kAnchorPillar) {
+    o.model.architecture = detectors::Architecture::anchor_pillar;
+    o.model.backbone.direction_bins = 2;  // the anchor head always has its direction bins
+  } else if (a.architecture == detectors::kCenterPointPillar) {
+    o.model.architecture = detectors::Architecture::centerpoint_pillar;
   }
   if (a.direction) {
     o.model.backbone.direction_bins = 2;
@@ -125,6 +132,7 @@ void train_on(TrainArgs& a, train::dist::World& world) {
     write_model_config(o.out_dir / "model_config.json", o.model);
   }
 
+  const bool anchors = o.model.architecture == detectors::Architecture::anchor_pillar;
   const train::TrainResult r = train::train_detector(o, data, [&](const train::StepReport& s) {
     if (world.rank() == fail.rank && s.step == fail.step) {
       throw std::runtime_error("failing at step " + std::to_string(s.step) +
@@ -134,10 +142,11 @@ void train_on(TrainArgs& a, train::dist::World& world) {
       return;
     }
     std::fprintf(stderr,
-                 "train: epoch %d step %lld/%lld loss %.4f (heatmap %.4f, regression %.4f) "
+                 "train: epoch %d step %lld/%lld loss %.4f (%s %.4f, %s %.4f) "
                  "lr %.2e %.1f samples/s ETA %s\n",
                  s.epoch + 1, static_cast<long long>(s.step), static_cast<long long>(s.total_steps),
-                 s.loss, s.heatmap, s.regression, s.lr, s.samples_per_s,
+                 s.loss, anchors ? "classification" : "heatmap", s.heatmap,
+                 anchors ? "box" : "regression", s.regression, s.lr, s.samples_per_s,
                  clock_text(s.eta_s).c_str());
   });
   if (!lead) {
@@ -171,7 +180,9 @@ void run_train(TrainArgs& a) {
 
 void add_train(CLI::App& app) {
   auto* cmd = app.add_subcommand(
-      "train", "Train the centerpoint-pillar detector with MixSup assignment (resumable)");
+      "train",
+      "Train a pillar detector (centerpoint-pillar or anchor-pillar) with MixSup assignment "
+      "(resumable)");
   auto a = std::make_shared<TrainArgs>();
   train::TrainOptions& o = a->options;
   cmd->add_option("--data", a->data, "Training data set folder (KITTI layout)")->required();
@@ -180,6 +191,12 @@ void add_train(CLI::App& app) {
   cmd->add_option("--out", a->out, "Run folder: checkpoint, log, weights")->required();
   cmd->add_option("--config", a->config,
                   "Model config JSON (fields as in model_config.json; missing ones default)");
+  cmd->add_option("--architecture", a->architecture,
+                  "centerpoint-pillar (centre-based assignment, docs/method.md section 3) or "
+                  "anchor-pillar (SECOND's anchors, box-cluster IoU assignment, section 4); "
+                  "default: the model config's, centerpoint-pillar without one")
+      ->check(CLI::IsMember(
+          {std::string(detectors::kCenterPointPillar), std::string(detectors::kAnchorPillar)}));
   cmd->add_option("--epochs", o.epochs, "Passes over the training frames")->capture_default_str();
   cmd->add_option("--batch", o.batch_size, "Frames per step")->capture_default_str();
   cmd->add_option("--replicas", o.replicas,

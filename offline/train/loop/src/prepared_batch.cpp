@@ -22,6 +22,12 @@ AssignConfig assign_config_for(
   return a;
 }
 
+AnchorAssignConfig anchor_assign_config_for(const detectors::Config& config) {
+  AnchorAssignConfig a;
+  a.model = config;
+  return a;
+}
+
 PrepareScratch::PrepareScratch(const detectors::Config& config) {
   const detectors::PillarBufferSizes s = detectors::pillar_buffer_sizes(config);
   features_ = nn::AlignedBuffer(s.features);
@@ -52,7 +58,11 @@ void prepare_sample(const detectors::Config& config, const AssignConfig& assign_
   out.pillar_of_point.assign(b.pillar_of_point.begin(),
                              b.pillar_of_point.begin() + static_cast<std::ptrdiff_t>(kept));
   out.coords.assign(b.coords.begin(), b.coords.begin() + out.stats.pillars);
-  assign(sample, assign_config, out.targets);
+  if (config.architecture == detectors::Architecture::anchor_pillar) {
+    assign_anchors(sample, anchor_assign_config_for(config), out.anchor_targets);
+  } else {
+    assign(sample, assign_config, out.targets);
+  }
 }
 
 void ReplicaInputs::build(std::span<const PreparedSample* const> samples) {

@@ -74,6 +74,20 @@ void check(const TrainOptions& o, const TrainingData& data) {
   if (!(o.loss.direction_weight >= 0.0) || !std::isfinite(o.loss.direction_weight)) {
     throw TrainError("train: direction_weight must be finite and >= 0");
   }
+  if (o.model.architecture == detectors::Architecture::anchor_pillar) {
+    const AnchorLossConfig& a = o.anchor_loss;
+    bool ok = a.alpha > 0.0 && a.alpha < 1.0 && a.gamma >= 0.0 && a.beta > 0.0 &&
+              a.regression_weight >= 0.0 && a.direction_weight >= 0.0 && std::isfinite(a.gamma) &&
+              std::isfinite(a.beta) && std::isfinite(a.regression_weight) &&
+              std::isfinite(a.direction_weight);
+    for (const double w : a.code_weights) {
+      ok = ok && w >= 0.0 && std::isfinite(w);
+    }
+    if (!ok) {
+      throw TrainError(
+          "train: anchor loss: need alpha in (0, 1), gamma >= 0, beta > 0 and finite weights >= 0");
+    }
+  }
   if (o.checkpoint_every < 1 || o.log_every < 1) {
     throw TrainError("train: checkpoint_every and log_every must be >= 1");
   }
@@ -113,6 +127,11 @@ std::string options_fingerprint(const TrainOptions& o) {
   // Only where it matters, so runs without a direction output keep their fingerprints.
   if (o.model.backbone.direction_bins == 2) {
     j["direction_weight"] = o.loss.direction_weight;
+  }
+  if (o.model.architecture == detectors::Architecture::anchor_pillar) {  // likewise
+    const AnchorLossConfig& a = o.anchor_loss;
+    j["anchor_loss"] = {a.alpha,           a.gamma, a.beta, a.code_weights, a.regression_weight,
+                        a.direction_weight};
   }
   if (o.augment.sensor.enabled) {  // likewise: older runs resume with their fingerprints
     const SensorAugmentConfig& s = o.augment.sensor;
@@ -160,9 +179,16 @@ TrainResult train_detector(const TrainOptions& o, const TrainingData& data,
   // Kaiming's gain suits layers followed by ReLU; the two output layers have none, and at full
   // gain their logits spread so wide that the first steps only unlearn confident false peaks
   // (an initial focal loss in the hundreds). A tenth of it starts near the 0.1 prior.
+  const bool anchors = o.model.architecture == detectors::Architecture::anchor_pillar;
   const bool direction = o.model.backbone.direction_bins == 2;
-  for (const std::string_view head :
-       {detectors::kHeatmapOutput, detectors::kRegressionOutput, detectors::kDirectionOutput}) {
+  const std::array<std::string_view, 3> heads =
+      anchors
+          ? std::array<std::string_view, 3>{detectors::kAnchorClassOutput,
+                                            detectors::kAnchorBoxOutput,
+                                            detectors::kAnchorDirectionOutput}
+          : std::array<std::string_view, 3>{detectors::kHeatmapOutput, detectors::kRegressionOutput,
+                                            detectors::kDirectionOutput};
+  for (const std::string_view head : heads) {
     if (head == detectors::kDirectionOutput && !direction) {
       continue;
     }
@@ -195,6 +221,9 @@ TrainResult train_detector(const TrainOptions& o, const TrainingData& data,
 
   const AssignConfig assign_config = assign_config_for(o.model, o.min_radius);
   validate(assign_config);
+  if (anchors) {
+    validate(anchor_assign_config_for(o.model));
+  }
   const AugmentConfig* augment = o.augmentation ? &o.augment : nullptr;
   const int threads = std::max(1, o.threads);
   std::vector<PrepareScratch> scratch;
@@ -210,9 +239,13 @@ TrainResult train_detector(const TrainOptions& o, const TrainingData& data,
   std::vector<nn::GraphInputs> inputs(static_cast<std::size_t>(share.count));
   std::vector<double> hm_loss(static_cast<std::size_t>(o.replicas));
   std::vector<double> reg_loss(static_cast<std::size_t>(o.replicas));
-  const std::size_t hm_size = assign_config.geometry.pixels() * kNumHeatmapChannels;
-  const std::size_t reg_size = assign_config.geometry.pixels() * kNumRegressionChannels;
-  const std::size_t dir_size = assign_config.geometry.pixels() * 2;
+  // Per sample, the three outputs' sizes (anchor-pillar: per anchor 1, 7 and 2 channels).
+  const std::size_t pixels = assign_config.geometry.pixels();
+  const std::size_t per_cell = anchors ? detectors::kAnchorsPerCell : 1;
+  const std::size_t hm_size = pixels * (anchors ? per_cell : kNumHeatmapChannels);
+  const std::size_t reg_size =
+      pixels * (anchors ? per_cell * detectors::kAnchorResiduals : kNumRegressionChannels);
+  const std::size_t dir_size = pixels * per_cell * 2;
 
   std::ofstream log;
   if (writes) {
@@ -245,11 +278,15 @@ TrainResult train_detector(const TrainOptions& o, const TrainingData& data,
                      scratch[t], prepared[k]);
     });
 
-    // The whole batch's counts, summed in sample order on every rank.
+    // The whole batch's counts, summed in sample order on every rank. anchor-pillar:
+    // classification over positives of both kinds, geometry over box-matched positives
+    // (docs/method.md section 4), over the whole batch as CenterPoint's normalisers.
     std::vector<double> counts;
     for (const PreparedSample& p : prepared) {
-      counts.push_back(static_cast<double>(p.targets.num_peaks));
-      counts.push_back(static_cast<double>(p.targets.num_box_labels));
+      counts.push_back(
+          static_cast<double>(anchors ? p.anchor_targets.positives : p.targets.num_peaks));
+      counts.push_back(
+          static_cast<double>(anchors ? p.anchor_targets.box_positives : p.targets.num_box_labels));
     }
     if (exchange != nullptr) {
       counts = dist::allgather(*exchange, std::span<const double>(counts));
@@ -280,6 +317,30 @@ TrainResult train_detector(const TrainOptions& o, const TrainingData& data,
       double hm = 0.0;
       double reg = 0.0;
       double dir = 0.0;
+      if (anchors) {
+        const AnchorLossConfig& a = o.anchor_loss;
+        for (std::size_t k = 0; k < per_replica; ++k) {
+          const AnchorTargets& t = prepared[r * per_replica + k].anchor_targets;
+          const std::span<float> g_cls = grads[0].span().subspan(k * hm_size, hm_size);
+          const std::span<float> g_box = grads[1].span().subspan(k * reg_size, reg_size);
+          const std::span<float> g_dir = grads[2].span().subspan(k * dir_size, dir_size);
+          hm += anchor_focal_loss(outputs[0].span().subspan(k * hm_size, hm_size), t.labels, peaks,
+                                  a, g_cls);
+          reg += anchor_box_loss(outputs[1].span().subspan(k * reg_size, reg_size), t.entries,
+                                 boxes, a, g_box);
+          dir += anchor_direction_loss(outputs[2].span().subspan(k * dir_size, dir_size), t.entries,
+                                       boxes, g_dir);
+          for (float& g : g_box) {
+            g *= static_cast<float>(a.regression_weight);
+          }
+          for (float& g : g_dir) {
+            g *= static_cast<float>(a.direction_weight);
+          }
+        }
+        hm_loss[r] = hm;
+        reg_loss[r] = reg;
+        return hm + a.regression_weight * reg + a.direction_weight * dir;
+      }
       for (std::size_t k = 0; k < per_replica; ++k) {
         const Targets& t = prepared[local * per_replica + k].targets;
         const std::span<const float> logits = outputs[0].span().subspan(k * hm_size, hm_size);

@@ -1,5 +1,7 @@
 #include "mixsup/train/loop/train_loop.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <exception>
 #include <filesystem>
 #include <fstream>
@@ -250,21 +252,19 @@ std::vector<io::Frame> ground_truth_in_grid(const detectors::Config& c) {
   return gt;
 }
 
-TEST(TrainLoop, OverfitsAFewFramesToAHighAp) {
-  const fs::path out = fresh_dir("overfit");
-  TrainOptions o = options(out);
-  o.epochs = 40;
-  o.augmentation = false;
-  o.max_lr = 1e-2;
-  o.checkpoint_every = 1000;
-  const TrainResult r = train_detector(o, data().training);
-  ASSERT_TRUE(r.finished);
+struct CarAp {
+  std::size_t num_gt = 0;
+  double ap_r40 = 0.0;
+};
 
+// The BEV AP (IoU 0.5) of the exported model's cars on the training frames.
+CarAp car_ap_on_the_training_frames(const TrainOptions& o, const TrainResult& r) {
   model::FrozenDetector model;
   const weights::Error e = model::load_frozen_detector(r.weights, model);
-  ASSERT_TRUE(e.ok()) << e.message();
+  EXPECT_TRUE(e.ok()) << e.message();
+  EXPECT_EQ(model.config.architecture, o.model.architecture);
   detectors::Inference inference(model.config, model.graph);
-  ASSERT_EQ(inference.bind([&](std::string_view n) {
+  EXPECT_EQ(inference.bind([&](std::string_view n) {
     const weights::TensorInfo* t = model.file.find(n);
     return t == nullptr ? std::span<const float>{} : t->floats();
   }),
@@ -273,7 +273,7 @@ TEST(TrainLoop, OverfitsAFewFramesToAHighAp) {
   std::vector<std::vector<io::Object>> predictions;
   for (const io::Frame& f : data().frames) {
     const detectors::InferenceResult res = inference.run(f.points, storage.buffers());
-    ASSERT_EQ(res.status, nn::Status::ok);
+    EXPECT_EQ(res.status, nn::Status::ok);
     auto& p = predictions.emplace_back();
     for (const detectors::Detection& d : res.detections) {
       io::Object obj;
@@ -303,14 +303,87 @@ TEST(TrainLoop, OverfitsAFewFramesToAHighAp) {
                                .of(io::ObjectClass::car)
                                .curve(eval::Metric::bev, io::Difficulty::moderate)
                                .num_gt;
-  ASSERT_GE(cars, 4U) << "too few cars in the grid to say anything";
-  const eval::EvalResult result = evaluate(static_cast<int>(41 / cars + 1));
+  EXPECT_GE(cars, 4U) << "too few cars in the grid to say anything";
+  const eval::EvalResult result =
+      evaluate(static_cast<int>(41 / std::max<std::size_t>(cars, 1) + 1));
   const eval::Curve& car =
       result.of(io::ObjectClass::car).curve(eval::Metric::bev, io::Difficulty::moderate);
-  ASSERT_GT(car.num_gt, 41U);
+  EXPECT_GT(car.num_gt, 41U);
+  return {car.num_gt, car.ap_r40};
+}
+
+TEST(TrainLoop, OverfitsAFewFramesToAHighAp) {
+  const fs::path out = fresh_dir("overfit");
+  TrainOptions o = options(out);
+  o.epochs = 40;
+  o.augmentation = false;
+  o.max_lr = 1e-2;
+  o.checkpoint_every = 1000;
+  const TrainResult r = train_detector(o, data().training);
+  ASSERT_TRUE(r.finished);
+  const CarAp car = car_ap_on_the_training_frames(o, r);
   EXPECT_GT(car.ap_r40, 80.0) << "the detector did not fit " << car.num_gt << " cars";
   std::printf("overfit: %zu cars, BEV AP R40 (IoU 0.5) %.1f, loss %.4f\n", car.num_gt, car.ap_r40,
               r.last_loss);
+}
+
+detectors::Config tiny_anchor_model() {
+  detectors::Config c = tiny_model();
+  c.architecture = detectors::Architecture::anchor_pillar;
+  c.backbone.direction_bins = 2;
+  return c;
+}
+
+TEST(TrainLoop, AnchorPillarOverfitsAFewFramesToAHighAp) {
+  const fs::path out = fresh_dir("overfit_anchor");
+  TrainOptions o = options(out);
+  o.model = tiny_anchor_model();
+  o.epochs = 40;
+  o.augmentation = false;
+  o.max_lr = 1e-2;
+  o.checkpoint_every = 1000;
+  const TrainResult r = train_detector(o, data().training);
+  ASSERT_TRUE(r.finished);
+  const CarAp car = car_ap_on_the_training_frames(o, r);
+  EXPECT_GT(car.ap_r40, 80.0) << "the anchor detector did not fit " << car.num_gt << " cars";
+  std::printf("overfit anchor-pillar: %zu cars, BEV AP R40 (IoU 0.5) %.1f, loss %.4f\n", car.num_gt,
+              car.ap_r40, r.last_loss);
+}
+
+TEST(TrainLoop, AnchorPillarRunsHaveTheirOwnFingerprintAndCenterpointsKeepTheirs) {
+  TrainOptions o = options(fresh_dir("fingerprint"));
+  const std::string centre = options_fingerprint(o);
+  EXPECT_EQ(centre.find("anchor"), std::string::npos) << "old runs must resume unchanged";
+  o.model = tiny_anchor_model();
+  const std::string anchor = options_fingerprint(o);
+  EXPECT_NE(anchor.find("anchor_loss"), std::string::npos);
+  EXPECT_NE(anchor.find("anchor-pillar"), std::string::npos);
+  o.anchor_loss.gamma = 1.0;
+  EXPECT_NE(options_fingerprint(o), anchor);
+  o.anchor_loss.alpha = 1.5;
+  EXPECT_THROW((void)train_detector(o, data().training), TrainError);
+}
+
+TEST(TrainLoop, AnchorPillarTrainsOnMixedLabelsAndExportsAnAnchorWeightsFile) {
+  const fs::path out = fresh_dir("anchor_short");
+  TrainOptions o = options(out);
+  o.model = tiny_anchor_model();
+  o.epochs = 3;
+  o.checkpoint_every = 1000;
+  labels::LabelConfig lc;  // MixSup: a few boxes, the rest clusters
+  lc.mode = labels::BudgetMode::box_share;
+  lc.share = 0.2;
+  const labels::LabelSet set = labels::make_label_set(data().frames, lc);
+  const TrainingData mixed = make_training_data(data().frames, set);
+  ASSERT_GT(mixed.cluster_labels, 0U);
+  ASSERT_GT(mixed.box_labels, 0U);
+  const TrainResult r = train_detector(o, mixed);
+  ASSERT_TRUE(r.finished);
+  EXPECT_EQ(r.steps, 6);
+  model::FrozenDetector model;
+  ASSERT_TRUE(model::load_frozen_detector(r.weights, model).ok());
+  EXPECT_EQ(model.file.architecture(), "anchor-pillar");
+  EXPECT_TRUE(std::isfinite(r.last_loss));
 }
 
 }  // namespace

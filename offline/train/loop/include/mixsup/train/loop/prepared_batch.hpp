@@ -12,6 +12,7 @@
 #include "mixsup/detectors/pillarize.hpp"
 #include "mixsup/nn/aligned_buffer.hpp"
 #include "mixsup/nn/graph.hpp"
+#include "mixsup/train/assign/anchor_assign.hpp"
 #include "mixsup/train/assign/assign.hpp"
 #include "mixsup/train/assign/augment.hpp"
 #include "mixsup/train/assign/sample.hpp"
@@ -27,12 +28,16 @@ namespace mixsup::train {
     const detectors::Config& config,
     const std::array<std::int32_t, io::kNumObjectClasses>& min_radius) noexcept;
 
+// anchor-pillar's assignment for this config: its anchors, SECOND's and MixSup's thresholds.
+[[nodiscard]] AnchorAssignConfig anchor_assign_config_for(const detectors::Config& config);
+
 struct PreparedSample {
   std::vector<float> features;  // kept points x kPointFeatures
   std::vector<std::int32_t> pillar_of_point;
   std::vector<nn::BevCoord> coords;
   detectors::PillarStats stats{};
-  Targets targets;
+  Targets targets;               // centerpoint-pillar
+  AnchorTargets anchor_targets;  // anchor-pillar
   AugmentReport augment{};
 };
 
@@ -50,7 +55,9 @@ class PrepareScratch {
   std::vector<float> sums_;
 };
 
-// sample is a copy the augmentation may change; `augment` null: no augmentation.
+// sample is a copy the augmentation may change; `augment` null: no augmentation. The
+// assignment is the config's architecture's: assign() into out.targets for centerpoint-pillar,
+// assign_anchors() into out.anchor_targets for anchor-pillar.
 void prepare_sample(const detectors::Config& config, const AssignConfig& assign_config,
                     const AugmentConfig* augment, const GtDatabase* database, std::uint64_t seed,
                     Sample sample, PrepareScratch& scratch, PreparedSample& out);

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "mixsup/detectors/config.hpp"
+#include "mixsup/train/assign/anchor_loss.hpp"
 #include "mixsup/train/assign/assign.hpp"
 #include "mixsup/train/assign/augment.hpp"
 #include "mixsup/train/assign/loss.hpp"
@@ -36,7 +37,8 @@ struct TrainOptions {
   AugmentConfig augment{};
   bool augmentation = true;
   std::array<std::int32_t, 3> min_radius = {3, 2, 2};  // cluster / floor radius per class
-  CenterLossConfig loss = default_training_loss();
+  CenterLossConfig loss = default_training_loss();     // centerpoint-pillar
+  AnchorLossConfig anchor_loss{};                      // anchor-pillar: SECOND's
   int epochs = 20;
   int batch_size = 4;  // samples per step, split evenly over the replicas
   int replicas = 2;
@@ -60,8 +62,8 @@ struct StepReport {
   std::int64_t step = 0;
   std::int64_t total_steps = 0;
   double loss = 0.0;
-  double heatmap = 0.0;
-  double regression = 0.0;
+  double heatmap = 0.0;     // anchor-pillar: the classification loss
+  double regression = 0.0;  // anchor-pillar: the box (residual) loss
   double lr = 0.0;
   double samples_per_s = 0.0;  // over the last StepRate::kWindow progress intervals
   double eta_s = 0.0;          // at that rate
