@@ -11,6 +11,9 @@ mixsup_executable(sim_bench ROOM bench SOURCES sim_bench.cpp
                   DEPS mixsup::sim mixsup_bench_table)
 mixsup_executable(detector_bench ROOM bench SOURCES detector_bench.cpp
                   DEPS mixsup::detectors mixsup::sim mixsup_bench_table)
+mixsup_executable(anchor_bench ROOM bench SOURCES anchor_bench.cpp
+                  DEPS mixsup::detectors mixsup::sim mixsup::labels mixsup::train_assign
+                       mixsup_bench_table)
 mixsup_executable(ring_bench ROOM bench SOURCES ring_bench.cpp
                   DEPS mixsup::runtime_concurrency mixsup_bench_table)
 mixsup_executable(handoff_bench ROOM bench SOURCES handoff_bench.cpp

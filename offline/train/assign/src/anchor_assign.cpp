@@ -169,6 +169,7 @@ void assign_anchors(const Sample& sample, const AnchorAssignConfig& config, Anch
   std::array<std::optional<detail::AnchorEdges>, kA> y_edges;
   std::array<std::unique_ptr<detail::AnchorShapeCounts>, kA> counts;
   detail::BinTable table;
+  std::vector<std::array<std::int32_t, 2>> cluster_bins;
   for (const SampleCluster& cluster : sample.clusters) {
     std::size_t size = 0;
     for (const std::uint32_t id : cluster.point_ids) {
@@ -197,21 +198,24 @@ void assign_anchors(const Sample& sample, const AnchorAssignConfig& config, Anch
       std::int32_t bx1 = -1;
       std::int32_t by0 = shape.y.bins();
       std::int32_t by1 = -1;
+      cluster_bins.clear();
       for (const std::uint32_t id : cluster.point_ids) {
         const geometry::Point& p = sample.points[id];
-        if (std::isfinite(p.x) && std::isfinite(p.y)) {
-          bx0 = std::min(bx0, shape.bin_x[id]);
-          bx1 = std::max(bx1, shape.bin_x[id]);
-          by0 = std::min(by0, shape.bin_y[id]);
-          by1 = std::max(by1, shape.bin_y[id]);
+        if (shape.x.in_reach(p.x) && shape.y.in_reach(p.y)) {
+          const std::array<std::int32_t, 2> b = {shape.x.bin(p.x), shape.y.bin(p.y)};
+          cluster_bins.push_back(b);
+          bx0 = std::min(bx0, b[0]);
+          bx1 = std::max(bx1, b[0]);
+          by0 = std::min(by0, b[1]);
+          by1 = std::max(by1, b[1]);
         }
       }
+      if (cluster_bins.empty()) {
+        continue;  // no point of it lies where an anchor of this shape reaches
+      }
       table.reset(bx0, by0, bx1 - bx0 + 1, by1 - by0 + 1);
-      for (const std::uint32_t id : cluster.point_ids) {
-        const geometry::Point& p = sample.points[id];
-        if (std::isfinite(p.x) && std::isfinite(p.y)) {
-          table.add(shape.bin_x[id], shape.bin_y[id]);
-        }
+      for (const std::array<std::int32_t, 2>& b : cluster_bins) {
+        table.add(b[0], b[1]);
       }
       table.finish();
       for (std::int32_t row = 0; row < rows; ++row) {

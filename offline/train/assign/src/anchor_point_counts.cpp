@@ -8,6 +8,7 @@ namespace mixsup::train::detail {
 AnchorEdges::AnchorEdges(double origin, double cell, std::int32_t n, double half) noexcept
     : first_lo_(origin + 0.5 * cell - half),
       first_hi_(origin + 0.5 * cell + half),
+      last_hi_(origin + (static_cast<double>(n) - 0.5) * cell + half),
       cell_(cell),
       n_(n),
       lo_(static_cast<std::size_t>(n)),
@@ -79,14 +80,12 @@ std::uint32_t BinTable::count(std::int32_t bx0, std::int32_t bx1, std::int32_t b
 
 AnchorShapeCounts::AnchorShapeCounts(const AnchorEdges& xe, const AnchorEdges& ye,
                                      std::span<const geometry::Point> points)
-    : x(xe), y(ye), bin_x(points.size()), bin_y(points.size()) {
+    : x(xe), y(ye) {
   table.reset(0, 0, x.bins(), y.bins());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const geometry::Point& p = points[i];
-    bin_x[i] = x.bin(p.x);
-    bin_y[i] = y.bin(p.y);
-    if (std::isfinite(p.x) && std::isfinite(p.y)) {
-      table.add(bin_x[i], bin_y[i]);
+  // Points beyond every rectangle (most of a frame lies outside the grid) are not binned.
+  for (const geometry::Point& p : points) {
+    if (x.in_reach(p.x) && y.in_reach(p.y)) {
+      table.add(x.bin(p.x), y.bin(p.y));
     }
   }
   table.finish();

@@ -25,6 +25,8 @@ class AnchorEdges {
   AnchorEdges(double origin, double cell, std::int32_t n, double half) noexcept;
   // Edges at or below v (0 .. 2n); NaN gives 0.
   [[nodiscard]] std::int32_t bin(double v) const noexcept;
+  // Whether v lies strictly between the first and the last edge, where a rectangle may hold it.
+  [[nodiscard]] bool in_reach(double v) const noexcept { return v >= first_lo_ && v < last_hi_; }
   [[nodiscard]] std::int32_t lo(std::int32_t i) const noexcept {
     return lo_[static_cast<std::size_t>(i)];
   }
@@ -38,6 +40,7 @@ class AnchorEdges {
   [[nodiscard]] std::int32_t at_or_below(double first, double v) const noexcept;
   double first_lo_;  // the first left edge
   double first_hi_;  // the first right edge
+  double last_hi_;   // the last right edge
   double cell_;
   std::int32_t n_;
   std::vector<std::int32_t> lo_;  // bin(left edge of cell i)
@@ -63,7 +66,7 @@ class BinTable {
   std::vector<std::uint32_t> sat_;  // (w + 1) x (h + 1), row y major
 };
 
-// Every frame point's bins for one anchor shape, and the table over all of them.
+// The table of one anchor shape over every frame point in reach of an anchor.
 struct AnchorShapeCounts {
   AnchorShapeCounts(const AnchorEdges& x, const AnchorEdges& y,
                     std::span<const geometry::Point> points);
@@ -73,8 +76,6 @@ struct AnchorShapeCounts {
   }
   const AnchorEdges& x;
   const AnchorEdges& y;
-  std::vector<std::int32_t> bin_x;  // per point
-  std::vector<std::int32_t> bin_y;
   BinTable table;
 };
 
