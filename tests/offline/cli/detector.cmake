@@ -1,5 +1,6 @@
 # The detector's commands end to end on a tiny synthetic set: labels -> train (stopped, then
 # resumed) -> export -> detect -> pseudo -> train -> eval -> compare -> render with predictions,
+# the direction output and anchor-pillar (train, resume, export, detect),
 # and the refusal of a bad weights file. A small model config keeps it to seconds (and one
 # thread: qemu-user on the build VMs cannot start threads).
 file(REMOVE_RECURSE ${WORK})
@@ -44,6 +45,31 @@ if(NOT dir_config MATCHES "\"direction_bins\": 2")
 endif()
 run("wrote 3 result files" detect --weights ${WORK}/run_dir/weights.mixsupw --data ${WORK}/data
     --out ${WORK}/results_dir)
+# anchor-pillar (SECOND's head, MixSup's box-cluster IoU assignment) through train (stopped and
+# resumed), export and detect: the run folder's config and the weights name the architecture.
+set(train_anchor train --data ${WORK}/data --labels ${WORK}/labels.json --out ${WORK}/run_anchor
+    --config ${WORK}/model.json --architecture anchor-pillar --epochs 2 --batch 2 --threads 1
+    --log-every 1)
+run("stopped after step 1" ${train_anchor} --stop-after 1)
+run("trained 2 steps \\(resumed\\).*weights.mixsupw" ${train_anchor})
+file(READ ${WORK}/run_anchor/model_config.json anchor_config)
+if(NOT anchor_config MATCHES "\"architecture\": \"anchor-pillar\"")
+  message(FATAL_ERROR "--architecture did not reach the model config: ${anchor_config}")
+endif()
+run("exported .*checkpoint.bin \\(step 2\\)" export --run ${WORK}/run_anchor --out
+    ${WORK}/anchor.mixsupw)
+file(SHA256 ${WORK}/run_anchor/weights.mixsupw anchor_trained)
+file(SHA256 ${WORK}/anchor.mixsupw anchor_exported)
+if(NOT anchor_trained STREQUAL anchor_exported)
+  message(FATAL_ERROR "export of the anchor run's checkpoint differs from its trained weights")
+endif()
+# Format 1: the name follows the 64-byte preamble (read as hex: the preamble holds NUL bytes).
+file(READ ${WORK}/anchor.mixsupw anchor_name OFFSET 64 LIMIT 14 HEX)
+if(NOT anchor_name STREQUAL "616e63686f722d70696c6c617200")  # "anchor-pillar" and its padding
+  message(FATAL_ERROR "the exported weights' header does not name anchor-pillar")
+endif()
+run("wrote 3 result files" detect --weights ${WORK}/anchor.mixsupw --data ${WORK}/data --out
+    ${WORK}/results_anchor)
 # auto: `mixsup sim` wrote eval_protocol.txt, so the synthetic rules; said before the table.
 run("^protocol: synthetic \\(auto: [^\n]*eval_protocol.txt\\).*Car.*JSON summary" eval --data
     ${WORK}/data --results ${WORK}/results)
