@@ -6,31 +6,15 @@
 
 #include "mixsup/train/assign/error.hpp"
 
+#include "loss_math.hpp"
+
 namespace mixsup::train {
 namespace {
 
-double anchor_softplus(double z) noexcept {
-  return std::max(z, 0.0) + std::log1p(std::exp(-std::fabs(z)));
-}
-
-double anchor_sigmoid(double x) noexcept {
-  if (x >= 0.0) {
-    return 1.0 / (1.0 + std::exp(-x));
-  }
-  const double e = std::exp(x);
-  return e / (1.0 + e);
-}
-
-double anchor_power(double x, double e) noexcept {
-  return e == 2.0 ? x * x : std::pow(x, e);
-}
-
-void anchor_check_size(std::size_t got, std::size_t want, const char* what) {
-  if (got != want) {
-    throw AssignError(std::string(what) + " holds " + std::to_string(got) + " values, expected " +
-                      std::to_string(want));
-  }
-}
+using loss_math::check_size;
+using loss_math::power;
+using loss_math::sigmoid;
+using loss_math::softplus;
 
 // Smooth L1 and its derivative.
 std::array<double, 2> smooth_l1(double d, double beta) noexcept {
@@ -55,9 +39,9 @@ void check_entries(std::span<const AnchorRegressionEntry> entries, std::size_t a
 
 double anchor_focal_loss(std::span<const float> logits, std::span<const AnchorLabel> labels,
                          double normaliser, const AnchorLossConfig& config, std::span<float> grad) {
-  anchor_check_size(labels.size(), logits.size(), "anchor_focal_loss: labels");
+  check_size(labels.size(), logits.size(), "anchor_focal_loss: labels");
   if (!grad.empty()) {
-    anchor_check_size(grad.size(), logits.size(), "anchor_focal_loss: grad");
+    check_size(grad.size(), logits.size(), "anchor_focal_loss: grad");
   }
   const double alpha = config.alpha;
   const double gamma = config.gamma;
@@ -67,16 +51,16 @@ double anchor_focal_loss(std::span<const float> logits, std::span<const AnchorLa
     double d = 0.0;  // d loss / d x (before 1 / N)
     if (labels[i] != AnchorLabel::ignore) {
       const double x = logits[i];
-      const double p = anchor_sigmoid(x);
-      const double q = anchor_sigmoid(-x);  // 1 - p without cancellation
+      const double p = sigmoid(x);
+      const double q = sigmoid(-x);  // 1 - p without cancellation
       if (labels[i] == AnchorLabel::positive) {
-        const double log_p = -anchor_softplus(-x);
-        const double qg = anchor_power(q, gamma);
+        const double log_p = -softplus(-x);
+        const double qg = power(q, gamma);
         sum += -alpha * qg * log_p;
         d = alpha * qg * (gamma * p * log_p - q);
       } else {
-        const double log_q = -anchor_softplus(x);
-        const double pg = anchor_power(p, gamma);
+        const double log_q = -softplus(x);
+        const double pg = power(p, gamma);
         sum += -(1.0 - alpha) * pg * log_q;
         d = (1.0 - alpha) * pg * (p - gamma * q * log_q);
       }
@@ -97,7 +81,7 @@ double anchor_box_loss(std::span<const float> residuals,
                       " values is not a multiple of 7");
   }
   if (!grad.empty()) {
-    anchor_check_size(grad.size(), residuals.size(), "anchor_box_loss: grad");
+    check_size(grad.size(), residuals.size(), "anchor_box_loss: grad");
     std::fill(grad.begin(), grad.end(), 0.0F);
   }
   check_entries(entries, residuals.size() / kR, "anchor_box_loss");
@@ -130,7 +114,7 @@ double anchor_direction_loss(std::span<const float> direction,
                       " values is not a multiple of 2");
   }
   if (!grad.empty()) {
-    anchor_check_size(grad.size(), direction.size(), "anchor_direction_loss: grad");
+    check_size(grad.size(), direction.size(), "anchor_direction_loss: grad");
     std::fill(grad.begin(), grad.end(), 0.0F);
   }
   check_entries(entries, direction.size() / 2, "anchor_direction_loss");

@@ -8,44 +8,18 @@
 #include "mixsup/detectors/decode.hpp"
 #include "mixsup/train/assign/error.hpp"
 
+#include "loss_math.hpp"
+
 namespace mixsup::train {
 namespace {
 
-// log(1 + e^z) without overflow or loss of precision for large |z|.
-double softplus(double z) noexcept {
-  return std::max(z, 0.0) + std::log1p(std::exp(-std::fabs(z)));
-}
-
-double sigmoid(double x) noexcept {
-  if (x >= 0.0) {
-    return 1.0 / (1.0 + std::exp(-x));
-  }
-  const double e = std::exp(x);
-  return e / (1.0 + e);
-}
-
-// std::pow is slow, and the focal loss runs over every pixel and class: the default exponents
-// (2 and 4) take the multiplication path.
-double power(double x, double e) noexcept {
-  if (e == 2.0) {
-    return x * x;
-  }
-  if (e == 4.0) {
-    const double x2 = x * x;
-    return x2 * x2;
-  }
-  return std::pow(x, e);
-}
+using loss_math::check_size;
+using loss_math::power;
+using loss_math::sigmoid;
+using loss_math::softplus;
 
 constexpr double kClampLo = 1e-4;
 constexpr double kClampHi = 1.0 - 1e-4;
-
-void check_size(std::size_t got, std::size_t want, const char* what) {
-  if (got != want) {
-    throw AssignError(std::string(what) + " holds " + std::to_string(got) + " values, expected " +
-                      std::to_string(want));
-  }
-}
 
 }  // namespace
 
