@@ -122,17 +122,9 @@ double anchor_direction_loss(std::span<const float> direction,
   double sum = 0.0;
   for (const AnchorRegressionEntry& e : entries) {
     const std::size_t base = static_cast<std::size_t>(e.anchor) * 2;
-    const std::array<double, 2> logit = {direction[base], direction[base + 1]};
-    const double m = std::max(logit[0], logit[1]);
-    const double log_z = m + std::log(std::exp(logit[0] - m) + std::exp(logit[1] - m));
     const auto target = static_cast<std::size_t>(e.direction == 1 ? 1 : 0);
-    sum += log_z - logit[target];
-    if (!grad.empty()) {
-      for (std::size_t c = 0; c < 2; ++c) {
-        const double p = std::exp(logit[c] - log_z);
-        grad[base + c] += static_cast<float>((p - (c == target ? 1.0 : 0.0)) * inv_n);
-      }
-    }
+    sum += loss_math::two_bin_cross_entropy(&direction[base], target, inv_n,
+                                            grad.empty() ? nullptr : &grad[base]);
   }
   return sum * inv_n;
 }

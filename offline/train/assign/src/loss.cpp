@@ -158,18 +158,8 @@ double direction_loss(std::span<const float> direction, std::span<const Regressi
     const auto target = static_cast<std::size_t>(
         detectors::direction_bin(std::atan2(e.target[kSinYaw], e.target[kCosYaw])));
     const std::size_t base = static_cast<std::size_t>(e.pixel) * 2;
-    const double a = direction[base];
-    const double b = direction[base + 1];
-    const double m = std::max(a, b);
-    const double log_z = m + std::log(std::exp(a - m) + std::exp(b - m));
-    const std::array<double, 2> logit = {a, b};
-    sum += log_z - logit[target];
-    if (!grad.empty()) {
-      for (std::size_t c = 0; c < 2; ++c) {
-        const double p = std::exp(logit[c] - log_z);
-        grad[base + c] += static_cast<float>((p - (c == target ? 1.0 : 0.0)) * inv_n);
-      }
-    }
+    sum += loss_math::two_bin_cross_entropy(&direction[base], target, inv_n,
+                                            grad.empty() ? nullptr : &grad[base]);
   }
   return sum * inv_n;
 }

@@ -44,4 +44,22 @@ inline void check_size(std::size_t got, std::size_t want, const char* what) {
   }
 }
 
+// Cross-entropy of two logits (a direction bin pair) against bin `target`; adds its gradient
+// times `scale` to grad[0..1] when grad is not null. Returns the unscaled loss.
+inline double two_bin_cross_entropy(const float* logits, std::size_t target, double scale,
+                                    float* grad) noexcept {
+  const double a = logits[0];
+  const double b = logits[1];
+  const double m = std::max(a, b);
+  const double log_z = m + std::log(std::exp(a - m) + std::exp(b - m));
+  const double logit[2] = {a, b};
+  if (grad != nullptr) {
+    for (std::size_t c = 0; c < 2; ++c) {
+      const double p = std::exp(logit[c] - log_z);
+      grad[c] += static_cast<float>((p - (c == target ? 1.0 : 0.0)) * scale);
+    }
+  }
+  return log_z - logit[target];
+}
+
 }  // namespace mixsup::train::loss_math
