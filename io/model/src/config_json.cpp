@@ -34,7 +34,12 @@ class Fields {
       return;  // default
     }
     const std::string where = path_ + "." + key;
-    if constexpr (std::is_same_v<T, float>) {
+    if constexpr (std::is_same_v<T, bool>) {
+      if (!it->is_boolean()) {
+        throw ConfigError(where + ": expected true or false");
+      }
+      value = it->template get<bool>();
+    } else if constexpr (std::is_same_v<T, float>) {
       if (!it->is_number()) {
         throw ConfigError(where + ": expected a number");
       }
@@ -112,6 +117,9 @@ void read(const json& j, MissingSizePrior missing_prior, detectors::Config& c) {
   g.get("z_max", c.grid.z_max);
   g.get("pillar", c.grid.pillar);
   g.finish();
+  Fields pf(sub("point_features"), "point_features");
+  pf.get("absolute_xy", c.point_features.absolute_xy);
+  pf.finish();
   Fields sensor(sub("sensor"), "sensor");
   sensor.get("mount_height", c.sensor.mount_height);
   sensor.finish();
@@ -202,6 +210,10 @@ std::string config_to_json(const detectors::Config& c) {
   // Likewise only for anchor-pillar: an absent field is centerpoint-pillar.
   if (c.architecture != detectors::Architecture::centerpoint_pillar) {
     j["architecture"] = std::string(detectors::architecture_name(c.architecture));
+  }
+  // Likewise only when off: PointPillars' decoration, which a config without it means.
+  if (!c.point_features.absolute_xy) {
+    j["point_features"]["absolute_xy"] = false;
   }
   // Likewise only when not KITTI's 1.73 m, which a config without it means.
   if (c.sensor.mount_height != detectors::SensorFrame{}.mount_height) {

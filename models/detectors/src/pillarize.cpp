@@ -37,6 +37,7 @@ PillarStats pillarize(const Config& config, std::span<const geometry::Point> poi
     return stats;
   }
   const PillarGrid& g = config.grid;
+  const bool absolute_xy = config.point_features.absolute_xy;
   const int width = g.width();
   const int height = g.height();
   const float inv = 1.0F / g.pillar;
@@ -113,6 +114,10 @@ PillarStats pillarize(const Config& config, std::span<const geometry::Point> poi
     f[6] = f[2] - s[2];
     f[7] = f[0] - (g.x_min + (static_cast<float>(c.x) + 0.5F) * g.pillar);
     f[8] = f[1] - (g.y_min + (static_cast<float>(c.y) + 0.5F) * g.pillar);
+    if (!absolute_xy) {
+      f[0] = 0.0F;
+      f[1] = 0.0F;
+    }
     pillar += pillar_base;
   }
   // Leave the cell map as we found it, touching only the cells used.

@@ -13,6 +13,7 @@
 #include <exception>
 #include <fstream>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -43,6 +44,8 @@ struct TrainArgs {
   bool direction = false;
   float mount_height = 0.0F;
   std::string architecture;
+  bool translation_invariant = false;
+  double rotation_deg = -1.0;  // < 0: the augmentation's default
 };
 
 std::string clock_text(double s) {
@@ -89,6 +92,12 @@ void train_on(TrainArgs& a, train::dist::World& world) {
   }
   if (a.mount_height > 0.0F) {
     o.model.sensor.mount_height = a.mount_height;
+  }
+  if (a.translation_invariant) {
+    o.model.point_features.absolute_xy = false;
+  }
+  if (a.rotation_deg >= 0.0) {
+    o.augment.global.max_rotation = a.rotation_deg * std::numbers::pi / 180.0;
   }
   o.out_dir = a.out;
   o.augmentation = !a.no_augment;
@@ -223,6 +232,14 @@ void add_train(CLI::App& app) {
                   "weights (sensor.mount_height; the node places vehicle-frame clouds with it; "
                   "0: the model config's, KITTI's 1.73 by default)")
       ->check(CLI::Range(0.0F, 10.0F));
+  cmd->add_flag("--translation-invariant", a->translation_invariant,
+                "Leave the points' x and y out of the pillar features (the model config's "
+                "point_features.absolute_xy = false): the weights then run on any grid, e.g. "
+                "the full circle (mixsup export --grid); train it with --rotation 180");
+  cmd->add_option("--rotation", a->rotation_deg,
+                  "Global rotation augmentation: U[-deg, deg] about the sensor's z (default 45; "
+                  "180 shows every view of the 360-degree scenes in the front grid)")
+      ->check(CLI::Range(0.0, 180.0));
   cmd->add_option("--direction-weight", o.loss.direction_weight,
                   "Weight of the direction cross-entropy (models with a direction output)")
       ->capture_default_str();

@@ -71,6 +71,23 @@ TEST(ConfigJson, DirectionBinsRoundTripAndAreWrittenOnlyWhenOn) {
   EXPECT_NE(config_from_json(R"({"backbone": {"direction_bins": 3}})", back), "");
 }
 
+TEST(ConfigJson, PointFeaturesRoundTripAndAreWrittenOnlyWithoutXAndY) {
+  detectors::Config c = unusual();
+  EXPECT_EQ(config_to_json(c).find("point_features"), std::string::npos);  // old bytes kept
+  c.point_features.absolute_xy = false;
+  detectors::Config back;
+  ASSERT_EQ(config_from_json(config_to_json(c), back), "");
+  EXPECT_FALSE(back.point_features.absolute_xy);
+  EXPECT_TRUE(same(back, c));
+  ASSERT_EQ(config_from_json("{}", back), "");
+  EXPECT_TRUE(back.point_features.absolute_xy);
+  EXPECT_NE(config_from_json(R"({"point_features": {"absolute_xy": 0}})", back)
+                .find("point_features.absolute_xy: expected true or false"),
+            std::string::npos);
+  EXPECT_NE(config_from_json(R"({"point_features": {"xy": false}})", back).find("unknown field"),
+            std::string::npos);
+}
+
 TEST(ConfigJson, TheArchitectureRoundTripsAndIsWrittenOnlyForAnchorPillar) {
   detectors::Config c = unusual();
   EXPECT_EQ(config_to_json(c).find("architecture"), std::string::npos);  // old bytes kept

@@ -64,6 +64,29 @@ TEST(Pillarize, AssignsPillarsAndDecoratesWithMeanAndCentreOffsets) {
       << "the cell map must be left all -1 for the next frame";
 }
 
+TEST(Pillarize, WithoutAbsoluteXyTheFirstTwoFeaturesAreZeroAndTheRestUnchanged) {
+  Config c = testing::small_config();
+  const std::vector<Point> pts = {
+      {1.00F, 0.10F, -1.0F, 0.5F}, {1.20F, 0.30F, -0.5F, 0.25F}, {0.1F, -6.3F, 0.0F, 1.0F}};
+  Buffers with(c);
+  (void)pillarize(c, pts, with.view(), 0, 0);
+  c.point_features.absolute_xy = false;
+  Buffers without(c);
+  const PillarStats s = pillarize(c, pts, without.view(), 0, 0);
+  ASSERT_EQ(s.points_kept, 3);
+  const auto row = static_cast<std::size_t>(kPointFeatures);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const float* a = with.features.data() + i * row;
+    const float* b = without.features.data() + i * row;
+    EXPECT_EQ(b[0], 0.0F);
+    EXPECT_EQ(b[1], 0.0F);
+    EXPECT_NE(a[0], 0.0F);
+    for (std::size_t k = 2; k < row; ++k) {
+      EXPECT_EQ(a[k], b[k]) << "point " << i << " feature " << k;
+    }
+  }
+}
+
 TEST(Pillarize, CountsEveryRejectionByReason) {
   const Config c = testing::small_config();
   Buffers b(c);

@@ -1,6 +1,7 @@
 # The detector's commands end to end on a tiny synthetic set: labels -> train (stopped, then
 # resumed) -> export -> detect -> pseudo -> train -> eval -> compare -> render with predictions,
-# the direction output and anchor-pillar (train, resume, export, detect),
+# the direction output, translation-invariant weights on the full circle and anchor-pillar
+# (train, resume, export, detect),
 # and the refusal of a bad weights file. A small model config keeps it to seconds (and one
 # thread: qemu-user on the build VMs cannot start threads).
 file(REMOVE_RECURSE ${WORK})
@@ -45,6 +46,41 @@ if(NOT dir_config MATCHES "\"direction_bins\": 2")
 endif()
 run("wrote 3 result files" detect --weights ${WORK}/run_dir/weights.mixsupw --data ${WORK}/data
     --out ${WORK}/results_dir)
+# Translation-invariant weights (no x, y among the pillar features) trained with full-turn
+# rotations, exported onto the full circle: the config says so and detect finds boxes behind the
+# sensor too. Weights with x and y refuse another grid.
+run("trained [0-9]+ steps" train --data ${WORK}/data --labels ${WORK}/labels.json --out
+    ${WORK}/run_ti --config ${WORK}/model.json --translation-invariant --rotation 180 --epochs 1
+    --batch 2 --threads 1 --log-every 1)
+file(READ ${WORK}/run_ti/model_config.json ti_config)
+if(NOT ti_config MATCHES "\"absolute_xy\": false")
+  message(FATAL_ERROR "--translation-invariant did not reach the model config: ${ti_config}")
+endif()
+run("exported .*step" export --run ${WORK}/run_ti --out ${WORK}/circle.mixsupw
+    --grid=-25.6,25.6,-25.6,25.6 --max-pillars 12800)
+run("wrote 3 result files" detect --weights ${WORK}/circle.mixsupw --data ${WORK}/data --out
+    ${WORK}/results_circle --score-threshold 0.01)
+file(GLOB circle_results ${WORK}/results_circle/*.txt)
+set(behind 0)
+foreach(f IN LISTS circle_results)
+  file(STRINGS ${f} lines)
+  foreach(line IN LISTS lines)
+    # KITTI camera frame: z (the 14th field) is the distance ahead of the camera, which sits
+    # 0.27 m ahead of the LiDAR; the front grid starts at the LiDAR.
+    string(REPLACE " " ";" fields "${line}")
+    list(GET fields 13 z)
+    if(z LESS -2)
+      math(EXPR behind "${behind} + 1")
+    endif()
+  endforeach()
+endforeach()
+if(behind EQUAL 0)
+  message(FATAL_ERROR "the full-circle weights found nothing behind the sensor")
+endif()
+run_fails("pillar features hold the points' x and y" export --run ${WORK}/run --out
+          ${WORK}/bad_circle.mixsupw --grid=-25.6,25.6,-25.6,25.6)
+run_fails("multiple of 8" export --run ${WORK}/run_ti --out ${WORK}/bad_circle.mixsupw
+          --grid=-25.6,25.6,-25.6,24.96)
 # anchor-pillar (SECOND's head, MixSup's box-cluster IoU assignment) through train (stopped and
 # resumed), export and detect: the run folder's config and the weights name the architecture.
 set(train_anchor train --data ${WORK}/data --labels ${WORK}/labels.json --out ${WORK}/run_anchor

@@ -178,7 +178,7 @@ TrainResult train_detector(const TrainOptions& o, const TrainingData& data,
   GraphTrainer trainer(detectors::build_graph(o.model), tc);
   // Kaiming's gain suits layers followed by ReLU; the two output layers have none, and at full
   // gain their logits spread so wide that the first steps only unlearn confident false peaks
-  // (an initial focal loss in the hundreds). A tenth of it starts near the 0.1 prior.
+  // (an initial focal loss in the hundreds). A tenth of it starts the logits near their bias.
   const bool anchors = o.model.architecture == detectors::Architecture::anchor_pillar;
   const bool direction = o.model.backbone.direction_bins == 2;
   const std::array<std::string_view, 3> heads =

@@ -20,7 +20,6 @@ inline constexpr std::string_view kHeatmapOutput = "head.heatmap";
 inline constexpr std::string_view kRegressionOutput = "head.regression";
 // Present when Backbone::direction_bins is 2: {1, head_h, head_w, 2} logits.
 inline constexpr std::string_view kDirectionOutput = "head.direction";
-inline constexpr float kHeatmapPriorBias = -2.19F;  // -log((1 - 0.1) / 0.1)
 
 // anchor-pillar's outputs, in this order: {1, head_h, head_w, kAnchorsPerCell} class logits,
 // {.., kAnchorsPerCell * kAnchorResiduals} residuals, {.., kAnchorsPerCell * 2} direction logits.

@@ -57,6 +57,15 @@ struct PillarGrid {
   [[nodiscard]] int height() const noexcept;  // rows (y)
 };
 
+// What each point tells the pillar network (pillarize.hpp). PointPillars' decoration starts with
+// the point's x and y in the sensor frame: a model then knows where in the grid it looks, which
+// also ties it to the grid it was trained on. Without them (absolute_xy false; the two features
+// are written as 0) the network is translation-equivariant in BEV, so weights trained on the front
+// grid with rotations of the whole scene run on any grid, e.g. the full circle.
+struct PointFeatures {
+  bool absolute_xy = true;
+};
+
 struct Capacity {
   std::int32_t max_points = 150'000;  // per frame; more are truncated and counted
   std::int32_t max_pillars = 16'000;  // non-empty pillars; points of further pillars dropped
@@ -132,6 +141,7 @@ inline constexpr std::array<float, kNumClasses> kClusterNegative = {0.1F, 0.15F,
 struct Config {
   Architecture architecture = Architecture::centerpoint_pillar;
   PillarGrid grid{};
+  PointFeatures point_features{};
   SensorFrame sensor{};
   Capacity capacity{};
   Backbone backbone{};

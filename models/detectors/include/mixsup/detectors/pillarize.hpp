@@ -2,7 +2,8 @@
 // Pre-processing: points -> pillars. Rejects non-finite points and points outside the grid,
 // assigns each kept point to its pillar, and decorates it with the PointPillars features
 //   x, y, z, intensity, x - mean_x, y - mean_y, z - mean_z, x - centre_x, y - centre_y
-// (mean over the pillar's kept points, centre of the pillar's cell). Caller memory only, no
+// (mean over the pillar's kept points, centre of the pillar's cell; x and y are 0 when the
+// config's point_features.absolute_xy is off, see config.hpp). Caller memory only, no
 // allocation, bounded work: O(points + pillars).
 
 #include <cstdint>
