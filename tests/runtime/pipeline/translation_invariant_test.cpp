@@ -67,7 +67,9 @@ TEST(TranslationInvariantWeights, DetectTheSameObjectsOnAMovedGrid) {
       EXPECT_NEAR(here[i].box.y + kShiftY, there[i].box.y, 1e-4F);
       EXPECT_NEAR(here[i].box.z, there[i].box.z, 1e-5F);
       EXPECT_NEAR(here[i].box.l, there[i].box.l, 1e-5F);
-      EXPECT_NEAR(here[i].box.yaw, there[i].box.yaw, 1e-5F);
+      // The centre offsets of a moved grid round differently in float; atan2 of small random
+      // sin / cos outputs magnifies that.
+      EXPECT_NEAR(here[i].box.yaw, there[i].box.yaw, 1e-3F);
     }
     compared += here.size();
   }
