@@ -10,6 +10,7 @@ mixsup_library(mixsup_detectors ROOM models
     src/decode.cpp
     src/inference.cpp
     src/pillarize.cpp
+    src/refine.cpp
     src/suppress.cpp
   DEPS mixsup::nn mixsup::geometry Eigen3::Eigen)
 add_library(mixsup::detectors ALIAS mixsup_detectors)

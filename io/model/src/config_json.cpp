@@ -166,6 +166,19 @@ void read(const json& j, MissingSizePrior missing_prior, detectors::Config& c) {
     p.finish();
   }
   d.finish();
+  // Present only for a two-stage model: its presence switches the second stage on.
+  if (const json* refine = top.raw("refine"); refine != nullptr) {
+    detectors::Refine& r = c.refine;
+    r.enabled = true;
+    Fields f(*refine, "refine");
+    f.get("proposals", r.proposals);
+    f.get("grid", r.grid);
+    f.get("max_points", r.max_points);
+    f.get("point_channels", r.point_channels);
+    f.get("hidden", r.hidden);
+    f.get("region_scale", r.region_scale);
+    f.finish();
+  }
   top.finish();
 }
 
@@ -214,6 +227,13 @@ std::string config_to_json(const detectors::Config& c) {
   // Likewise only when off: PointPillars' decoration, which a config without it means.
   if (!c.point_features.absolute_xy) {
     j["point_features"]["absolute_xy"] = false;
+  }
+  // Likewise only for a two-stage model.
+  if (c.refine.enabled) {
+    const detectors::Refine& r = c.refine;
+    j["refine"] = {{"proposals", r.proposals},   {"grid", r.grid},
+                   {"max_points", r.max_points}, {"point_channels", r.point_channels},
+                   {"hidden", r.hidden},         {"region_scale", r.region_scale}};
   }
   // Likewise only when not KITTI's 1.73 m, which a config without it means.
   if (c.sensor.mount_height != detectors::SensorFrame{}.mount_height) {

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "mixsup/detectors/architecture.hpp"
+#include "mixsup/detectors/refine.hpp"
 #include "mixsup/model/config_json.hpp"
 
 namespace mixsup::model {
@@ -31,24 +32,33 @@ weights::Error load_frozen_detector(const std::filesystem::path& path, FrozenDet
     }
     const std::string where = path.string();
     const std::string& name = d.file.architecture();
-    if (name != detectors::kCenterPointPillar && name != detectors::kAnchorPillar) {
+    if (name != detectors::kCenterPointPillar && name != detectors::kAnchorPillar &&
+        name != detectors::kCenterPointTwoStage && name != detectors::kAnchorTwoStage) {
       return {weights::ErrorCode::architecture_mismatch,
-              where + ": architecture \"" + name + "\", expected \"" +
-                  std::string(detectors::kCenterPointPillar) + "\" or \"" +
-                  std::string(detectors::kAnchorPillar) + "\""};
+              where + ": architecture \"" + name + "\", expected one of \"" +
+                  std::string(detectors::kCenterPointPillar) + "\", \"" +
+                  std::string(detectors::kAnchorPillar) + "\", \"" +
+                  std::string(detectors::kCenterPointTwoStage) + "\", \"" +
+                  std::string(detectors::kAnchorTwoStage) + "\""};
     }
     if (std::string problem =
             config_from_json(d.file.config_json(), d.config, MissingSizePrior::unit_prior);
         !problem.empty()) {
       return {weights::ErrorCode::bad_config, where + ": config: " + problem};
     }
-    if (name != detectors::architecture_name(d.config.architecture)) {
+    if (name != detectors::model_name(d.config)) {
       return {weights::ErrorCode::architecture_mismatch,
               where + ": the header says \"" + name + "\" but the config describes \"" +
-                  std::string(detectors::architecture_name(d.config.architecture)) + "\""};
+                  std::string(detectors::model_name(d.config)) + "\""};
     }
     d.graph = detectors::build_graph(d.config);
-    for (const nn::ParamSpec& p : d.graph.frozen_params()) {
+    std::vector<nn::ParamSpec> needed = d.graph.frozen_params();
+    if (d.config.refine.enabled) {  // the second stage's tensors share the file
+      for (nn::ParamSpec& p : detectors::build_refine_graph(d.config).frozen_params()) {
+        needed.push_back(std::move(p));
+      }
+    }
+    for (const nn::ParamSpec& p : needed) {
       const weights::TensorInfo* t = d.file.find(p.name);
       if (t == nullptr) {
         return {weights::ErrorCode::missing_tensor,

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "mixsup/detectors/refine.hpp"
+
 namespace mixsup::detectors {
 
 nn::Graph build_graph(const Config& config) {
@@ -40,6 +42,13 @@ nn::Graph build_graph(const Config& config) {
     return b.box_head_channels > 0 ? g.conv2d("head.box", neck, b.box_head_channels, 3, 1, bn)
                                    : shared;
   };
+  // A two-stage model's second stage samples the shared features. The copy (a ReLU of
+  // ReLU'd features: the same numbers) is declared last so the heads keep their output order.
+  const auto bev_features = [&] {
+    if (config.refine.enabled) {
+      g.mark_output(g.relu(std::string(kBevFeatureOutput), shared));
+    }
+  };
   if (config.architecture == Architecture::anchor_pillar) {
     // Why one logit per anchor rather than OpenPCDet AnchorHeadSingle's anchors x classes:
     // SECOND's per-class assigner only ever marks an anchor positive for its own class (a car
@@ -53,6 +62,7 @@ nn::Graph build_graph(const Config& config) {
                            1, 1, logits));
     g.mark_output(
         g.conv2d(std::string(kAnchorDirectionOutput), box, kAnchorsPerCell * 2, 1, 1, logits));
+    bev_features();
     return g;
   }
   // centerpoint-pillar's node order is that of the shipped weights and the golden runs.
@@ -62,6 +72,7 @@ nn::Graph build_graph(const Config& config) {
   if (b.direction_bins == 2) {
     g.mark_output(g.conv2d(std::string(kDirectionOutput), box, 2, 3, 1, logits));
   }
+  bev_features();
   return g;
 }
 

@@ -21,6 +21,14 @@ std::string_view architecture_name(Architecture a) noexcept {
   return a == Architecture::anchor_pillar ? kAnchorPillar : kCenterPointPillar;
 }
 
+std::string_view model_name(const Config& config) noexcept {
+  if (!config.refine.enabled) {
+    return architecture_name(config.architecture);
+  }
+  return config.architecture == Architecture::anchor_pillar ? kAnchorTwoStage
+                                                            : kCenterPointTwoStage;
+}
+
 int PillarGrid::width() const noexcept {
   return cells(x_min, x_max, pillar);
 }
@@ -109,6 +117,14 @@ std::string_view validate(const Config& config) noexcept {
         return "decode: size_prior entries must be in [0.01, 100] m";
       }
     }
+  }
+  const Refine& r = config.refine;
+  if (r.enabled &&
+      (r.proposals < 1 || r.proposals > d.post_max || r.grid < 1 || r.grid > 16 ||
+       r.max_points < 1 || r.max_points > 1024 || r.point_channels < 1 || r.point_channels > 1024 ||
+       r.hidden < 1 || r.hidden > 4096 || !(r.region_scale >= 1.0F && r.region_scale <= 3.0F))) {
+    return "refine: need 1 <= proposals <= decode.post_max, grid in [1, 16], max_points in "
+           "[1, 1024], widths in [1, 1024] (hidden 4096) and region_scale in [1, 3]";
   }
   return {};
 }

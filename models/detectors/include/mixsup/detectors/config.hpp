@@ -20,6 +20,10 @@ namespace mixsup::detectors {
 
 inline constexpr std::string_view kCenterPointPillar = "centerpoint-pillar";
 inline constexpr std::string_view kAnchorPillar = "anchor-pillar";
+// Either first stage with the second (refinement) stage of Config::refine: the names the weights
+// header and `mixsup train --architecture` use for the two-stage models.
+inline constexpr std::string_view kCenterPointTwoStage = "centerpoint-two-stage";
+inline constexpr std::string_view kAnchorTwoStage = "anchor-two-stage";
 
 // Both families share the pillar encoder and the backbone; they differ in the head, its
 // decoding and the training assignment. A config without the field is centerpoint-pillar, so
@@ -138,8 +142,30 @@ inline constexpr std::array<float, kNumClasses> kAnchorUnmatched = {0.45F, 0.35F
 inline constexpr std::array<float, kNumClasses> kClusterPositive = {0.8F, 0.6F, 0.6F};
 inline constexpr std::array<float, kNumClasses> kClusterNegative = {0.1F, 0.15F, 0.15F};
 
+// The second stage (refine.hpp): the best `proposals` first-stage detections, each pooled from
+// the BEV feature map (a grid x grid lattice of bilinear samples over the box) and from up to
+// max_points of the frame's points inside it (a point encoder of point_channels, max-pooled),
+// then two hidden layers of `hidden` and a confidence logit and 7 residuals per proposal.
+// Pooling reads the box scaled by region_scale, so a proposal a little short still sees its
+// object's ends.
+struct Refine {
+  bool enabled = false;
+  int proposals = 100;  // K: the runtime's buffers are sized by it
+  int grid = 5;
+  int max_points = 32;  // per proposal; more are subsampled evenly in point order
+  int point_channels = 32;
+  int hidden = 128;
+  float region_scale = 1.2F;
+};
+// Proposals are matched to box labels (box regression) above this 3D IoU and score targets ramp
+// from 0 at the first IoU to 1 at the second (docs/method.md section 4). Training constants.
+inline constexpr float kRefineRegressionIou = 0.55F;
+inline constexpr float kRefineSoftLow = 0.25F;
+inline constexpr float kRefineSoftHigh = 0.75F;
+
 struct Config {
   Architecture architecture = Architecture::centerpoint_pillar;
+  Refine refine{};
   PillarGrid grid{};
   PointFeatures point_features{};
   SensorFrame sensor{};
@@ -153,6 +179,10 @@ struct Config {
   [[nodiscard]] int head_height() const noexcept;
   [[nodiscard]] float head_cell() const noexcept { return grid.pillar * 2.0F; }
 };
+
+// The name of the whole model: the first stage's architecture_name, or the two-stage name when
+// refine.enabled.
+[[nodiscard]] std::string_view model_name(const Config& config) noexcept;
 
 // Empty when valid, otherwise what is wrong ("grid: x_max must exceed x_min"). Checked by
 // build_graph and by io/model when a file's config is read.

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "mixsup/detectors/config.hpp"
 #include "mixsup/detectors/decode.hpp"
 #include "mixsup/detectors/pillarize.hpp"
+#include "mixsup/detectors/refine.hpp"
 #include "mixsup/nn/aligned_buffer.hpp"
 #include "mixsup/nn/frozen_graph.hpp"
 #include "mixsup/nn/graph.hpp"
@@ -25,6 +27,7 @@ struct InferenceBuffers {
   std::span<float> graph_workspace;  // 64-byte aligned
   DecodeScratch decode;
   std::span<Detection> detections;  // post_max
+  RoiBuffers roi;                   // two-stage models only (roi_sizes()); empty otherwise
 };
 
 struct InferenceResult {
@@ -50,6 +53,8 @@ class Inference {
   [[nodiscard]] PillarBufferSizes pillar_sizes() const noexcept;
   [[nodiscard]] std::size_t graph_workspace_floats() const noexcept;
   [[nodiscard]] DecodeScratchSizes decode_sizes() const noexcept;
+  // All zero for a one-stage model.
+  [[nodiscard]] RoiBufferSizes roi_sizes() const noexcept;
 
   // The three stages, for hosts that time them separately; run() does all three. Each checks
   // its buffers; none allocates or throws.
@@ -57,7 +62,18 @@ class Inference {
                                        const InferenceBuffers& buffers) noexcept;
   [[nodiscard]] nn::Status network(const PillarStats& pillars,
                                    const InferenceBuffers& buffers) noexcept;
+  // One-stage: decode. Two-stage: propose, then refine the best refine.proposals of them.
   [[nodiscard]] DecodeResult postprocess(const InferenceBuffers& buffers) noexcept;
+  // The first stage's detections into buffers.detections (decode / decode_anchors).
+  [[nodiscard]] DecodeResult propose(const InferenceBuffers& buffers) noexcept;
+  // Two-stage only: pools `proposals` (at most refine.proposals; the trainer's own choice or
+  // propose()'s best) from the last network() call's map and points into buffers.roi.
+  [[nodiscard]] RoiPoolResult pool(std::span<const Detection> proposals,
+                                   const InferenceBuffers& buffers) noexcept;
+  // Two-stage only: the second stage over what pool() left in buffers.roi; the refined
+  // detections into buffers.detections, best first.
+  [[nodiscard]] DecodeResult refine(const RoiPoolResult& pooled,
+                                    const InferenceBuffers& buffers) noexcept;
 
   [[nodiscard]] InferenceResult run(std::span<const geometry::Point> points,
                                     const InferenceBuffers& buffers) noexcept;
@@ -69,6 +85,12 @@ class Inference {
   // {1,h,w,2} direction logits, or empty when the model has no direction output.
   [[nodiscard]] nn::ConstTensor direction() const noexcept;
   [[nodiscard]] int failed_node() const noexcept { return graph_.failed_node(); }
+  // Two-stage only: {1, head_h, head_w, head_channels}, the map pool() samples; else empty.
+  [[nodiscard]] nn::ConstTensor bev_features() const noexcept;
+  // The second stage's graph (two-stage models), for its plan and its tensors' names.
+  [[nodiscard]] const nn::FrozenGraph* refine_graph() const noexcept {
+    return refine_ ? &*refine_ : nullptr;
+  }
 
  private:
   Config config_;
@@ -76,6 +98,9 @@ class Inference {
   std::size_t heatmap_index_ = 0;
   std::size_t regression_index_ = 1;
   std::size_t direction_index_ = 0;  // meaningful when the config's direction_bins == 2
+  std::optional<nn::FrozenGraph> refine_;
+  std::size_t bev_index_ = 0;
+  std::int32_t points_kept_ = 0;  // of the last network() call: the rows pool() reads
 };
 
 // Heap-owned buffers of the sizes an Inference needs (offline tools and tests).
@@ -97,6 +122,10 @@ class InferenceStorage {
   std::vector<float> scores_;
   std::vector<geometry::BevFootprint> footprints_;
   std::vector<Detection> detections_;
+  std::vector<Detection> proposals_;
+  nn::AlignedBuffer roi_grid_, roi_points_, roi_workspace_;
+  std::vector<std::int32_t> point_roi_, counts_, seen_;
+  std::vector<std::uint64_t> cell_mask_;
 };
 
 }  // namespace mixsup::detectors
