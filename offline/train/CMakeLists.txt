@@ -26,6 +26,8 @@ mixsup_library(mixsup_train_assign ROOM offline
     assign/src/head_geometry.cpp
     assign/src/loss.cpp
     assign/src/object_noise.cpp
+    assign/src/proposal_assign.cpp
+    assign/src/refine_loss.cpp
     assign/src/sample.cpp
     assign/src/sensor_augment.cpp
   DEPS mixsup::geometry mixsup::dataset mixsup::labels mixsup::detectors)
@@ -108,6 +110,7 @@ mixsup_library(mixsup_train_loop ROOM offline
   INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/loop/include
   SOURCES
     loop/src/prepared_batch.cpp
+    loop/src/refine_train.cpp
     loop/src/train_loop.cpp
     loop/src/training_data.cpp
   DEPS mixsup::train_graph mixsup::train_dist mixsup::train_assign mixsup::detectors mixsup::model

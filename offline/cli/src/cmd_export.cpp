@@ -53,6 +53,13 @@ void regrid(const ExportArgs& a, detectors::Config& config) {
 void run_export(const ExportArgs& a) {
   const std::filesystem::path run = a.run;
   detectors::Config config = read_model_config(run / "model_config.json");
+  if (config.refine.enabled) {
+    // The checkpoint holds the first stage only; the second is trained after it and written
+    // with it into RUN/weights.mixsupw at the end of the run.
+    throw std::runtime_error("export: " + run.string() + " is a two-stage model (" +
+                             std::string(detectors::model_name(config)) +
+                             "); its weights are RUN/weights.mixsupw, written when training ends");
+  }
   regrid(a, config);
   train::GraphTrainerConfig tc;
   tc.threads = 1;

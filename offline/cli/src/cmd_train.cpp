@@ -1,4 +1,4 @@
-// mixsup train: trains the centerpoint-pillar detector on a data set and a label set with
+// mixsup train: trains a pillar detector (one- or two-stage) on a data set and a label set with
 // MixSup's assignment (box labels and cluster labels; all boxes is full supervision). Writes
 // RUN/model_config.json, RUN/checkpoint.bin (periodically; a rerun of the same command
 // resumes from it), RUN/train_log.tsv and, at the end, RUN/weights.mixsupw.
@@ -81,11 +81,17 @@ void train_on(TrainArgs& a, train::dist::World& world) {
   if (!a.config.empty()) {
     o.model = read_model_config(a.config);
   }
-  if (a.architecture == detectors::kAnchorPillar) {
+  const bool two_stage = a.architecture == detectors::kCenterPointTwoStage ||
+                         a.architecture == detectors::kAnchorTwoStage;
+  if (a.architecture == detectors::kAnchorPillar || a.architecture == detectors::kAnchorTwoStage) {
     o.model.architecture = detectors::Architecture::anchor_pillar;
     o.model.backbone.direction_bins = 2;  // the anchor head always has its direction bins
-  } else if (a.architecture == detectors::kCenterPointPillar) {
+  } else if (a.architecture == detectors::kCenterPointPillar ||
+             a.architecture == detectors::kCenterPointTwoStage) {
     o.model.architecture = detectors::Architecture::centerpoint_pillar;
+  }
+  if (!a.architecture.empty()) {
+    o.model.refine.enabled = two_stage;
   }
   if (a.direction) {
     o.model.backbone.direction_bins = 2;
@@ -154,9 +160,12 @@ void train_on(TrainArgs& a, train::dist::World& world) {
                  "train: epoch %d step %lld/%lld loss %.4f (%s %.4f, %s %.4f) "
                  "lr %.2e %.1f samples/s ETA %s\n",
                  s.epoch + 1, static_cast<long long>(s.step), static_cast<long long>(s.total_steps),
-                 s.loss, anchors ? "classification" : "heatmap", s.heatmap,
-                 anchors ? "box" : "regression", s.regression, s.lr, s.samples_per_s,
-                 clock_text(s.eta_s).c_str());
+                 s.loss,
+                 s.stage == 2 ? "second stage: score"
+                 : anchors    ? "classification"
+                              : "heatmap",
+                 s.heatmap, s.stage == 2 ? "box" : (anchors ? "box" : "regression"), s.regression,
+                 s.lr, s.samples_per_s, clock_text(s.eta_s).c_str());
   });
   if (!lead) {
     return;
@@ -202,10 +211,19 @@ void add_train(CLI::App& app) {
                   "Model config JSON (fields as in model_config.json; missing ones default)");
   cmd->add_option("--architecture", a->architecture,
                   "centerpoint-pillar (centre-based assignment, docs/method.md section 3) or "
-                  "anchor-pillar (SECOND's anchors, box-cluster IoU assignment, section 4); "
-                  "default: the model config's, centerpoint-pillar without one")
+                  "anchor-pillar (SECOND's anchors, box-cluster IoU assignment, section 4), or "
+                  "either with a second stage that refines its best proposals "
+                  "(centerpoint-two-stage, anchor-two-stage: section 4's proposal assignment, "
+                  "trained after the first stage); default: the model config's, "
+                  "centerpoint-pillar without one")
       ->check(CLI::IsMember(
-          {std::string(detectors::kCenterPointPillar), std::string(detectors::kAnchorPillar)}));
+          {std::string(detectors::kCenterPointPillar), std::string(detectors::kAnchorPillar),
+           std::string(detectors::kCenterPointTwoStage), std::string(detectors::kAnchorTwoStage)}));
+  cmd->add_option("--refine-epochs", o.refine.epochs,
+                  "Two-stage models: passes of the second stage over the training frames, after "
+                  "the first stage's --epochs")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--epochs", o.epochs, "Passes over the training frames")->capture_default_str();
   cmd->add_option("--batch", o.batch_size, "Frames per step")->capture_default_str();
   cmd->add_option("--replicas", o.replicas,

@@ -161,6 +161,18 @@ StartError Pipeline::build(const detectors::Config& model_config, nn::Graph grap
   add(std::int32_t{}, "decode.keep", cand);
   add(geometry::BevFootprint{}, "decode.footprints", cand);
   add(Detection{}, "decode.detections", post_max);
+  // A two-stage model's second stage, sized by its K proposals and points per proposal.
+  const detectors::RoiBufferSizes rs = inf.roi_sizes();
+  if (mc.refine.enabled) {
+    add(Detection{}, "roi.proposals", rs.proposals);
+    add(float{}, "roi.grid", rs.grid);
+    add(float{}, "roi.points", rs.points);
+    add(std::int32_t{}, "roi.point_roi", rs.point_roi);
+    add(std::int32_t{}, "roi.counts", rs.counts);
+    add(std::int32_t{}, "roi.seen", rs.seen);
+    add(std::uint64_t{}, "roi.cell_mask", rs.cell_mask);
+    add(float{}, "roi.workspace", rs.workspace);
+  }
   if (s == Status::ok) {
     s = FramePool::plan(plan, "frames", fc);
   }
@@ -202,6 +214,16 @@ StartError Pipeline::build(const detectors::Config& model_config, nn::Graph grap
   view("decode.keep", b.decode.keep);
   view("decode.footprints", b.decode.footprints);
   view("decode.detections", b.detections);
+  if (mc.refine.enabled) {
+    view("roi.proposals", b.roi.proposals);
+    view("roi.grid", b.roi.grid);
+    view("roi.points", b.roi.points);
+    view("roi.point_roi", b.roi.point_roi);
+    view("roi.counts", b.roi.counts);
+    view("roi.seen", b.roi.seen);
+    view("roi.cell_mask", b.roi.cell_mask);
+    view("roi.workspace", b.roi.workspace);
+  }
   if (s == Status::ok) {
     s = frames_.bind(arena_, "frames", fc, stats_->frames);
   }

@@ -45,7 +45,11 @@ std::vector<FrozenTensor> frozen_tensors(const GraphTrainer& trainer) {
 
 void export_frozen(const GraphTrainer& trainer, const std::filesystem::path& path,
                    std::string_view architecture, std::string_view config_json) {
-  const std::vector<FrozenTensor> tensors = frozen_tensors(trainer);
+  write_frozen(frozen_tensors(trainer), path, architecture, config_json);
+}
+
+void write_frozen(std::span<const FrozenTensor> tensors, const std::filesystem::path& path,
+                  std::string_view architecture, std::string_view config_json) {
   std::vector<weights::TensorSource> sources;
   sources.reserve(tensors.size());
   for (const FrozenTensor& t : tensors) {

@@ -18,19 +18,15 @@
 #include "mixsup/train/loop/step_rate.hpp"
 
 #include "parallel.hpp"
+#include "refine_train.hpp"
+#include "seeds.hpp"
 
 namespace mixsup::train {
 namespace {
 
 using nlohmann::json;
 
-// SplitMix64 finaliser: independent seeds for (run, purpose, index).
-std::uint64_t mix(std::uint64_t seed, std::uint64_t a, std::uint64_t b) noexcept {
-  std::uint64_t z = seed ^ (a * 0x9E3779B97F4A7C15ULL) ^ (b + 0xBF58476D1CE4E5B9ULL + (a << 7));
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
+using detail::mix;
 constexpr std::uint64_t kEpochOrder = 1;
 constexpr std::uint64_t kSampleAugment = 2;
 constexpr float kOutputInitScale = 0.1F;
@@ -132,6 +128,14 @@ std::string options_fingerprint(const TrainOptions& o) {
     const AnchorLossConfig& a = o.anchor_loss;
     j["anchor_loss"] = {a.alpha,           a.gamma, a.beta, a.code_weights, a.regression_weight,
                         a.direction_weight};
+  }
+  if (o.model.refine.enabled) {  // likewise
+    const TrainOptions::RefineTraining& r = o.refine;
+    const ProposalAssignConfig& p = r.proposals;
+    j["refine_training"] = {
+        r.epochs,           p.regression_iou, p.soft_low,      p.soft_high,
+        p.samples,          p.positive_share, r.box_loss.beta, r.box_loss.code_weights,
+        r.regression_weight};
   }
   if (o.augment.sensor.enabled) {  // likewise: older runs resume with their fingerprints
     const SensorAugmentConfig& s = o.augment.sensor;
@@ -424,8 +428,20 @@ TrainResult train_detector(const TrainOptions& o, const TrainingData& data,
   if (result.finished) {
     result.weights = o.out_dir / "weights.mixsupw";
   }
-  if (result.finished && writes) {
-    export_frozen(trainer, result.weights, detectors::architecture_name(o.model.architecture),
+  if (result.finished && o.model.refine.enabled) {
+    // Stage by stage: the second stage learns on the finished first stage's proposals, as it
+    // will meet them at inference (docs/method.md section 4, "Training").
+    std::vector<FrozenTensor> tensors = frozen_tensors(trainer);
+    std::vector<FrozenTensor> second =
+        detail::train_refine_stage(o, data, tensors, total, writes ? on_step : StepCallback{});
+    tensors.insert(tensors.end(), std::make_move_iterator(second.begin()),
+                   std::make_move_iterator(second.end()));
+    if (writes) {
+      write_frozen(tensors, result.weights, detectors::model_name(o.model),
+                   model::config_to_json(o.model));
+    }
+  } else if (result.finished && writes) {
+    export_frozen(trainer, result.weights, detectors::model_name(o.model),
                   model::config_to_json(o.model));
   }
   return result;

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -33,5 +34,8 @@ class ExportError : public TrainError {
 // ExportError with the writer's message (it names the file and the fault).
 void export_frozen(const GraphTrainer& trainer, const std::filesystem::path& path,
                    std::string_view architecture, std::string_view config_json);
+// The same for tensors gathered from several trainers (a two-stage model's two graphs).
+void write_frozen(std::span<const FrozenTensor> tensors, const std::filesystem::path& path,
+                  std::string_view architecture, std::string_view config_json);
 
 }  // namespace mixsup::train

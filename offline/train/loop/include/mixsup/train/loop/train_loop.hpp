@@ -14,6 +14,7 @@
 #include "mixsup/train/assign/assign.hpp"
 #include "mixsup/train/assign/augment.hpp"
 #include "mixsup/train/assign/loss.hpp"
+#include "mixsup/train/assign/proposal_assign.hpp"
 #include "mixsup/train/loop/training_data.hpp"
 
 namespace mixsup::train {
@@ -40,6 +41,14 @@ struct TrainOptions {
   CenterLossConfig loss = default_training_loss();     // centerpoint-pillar
   AnchorLossConfig anchor_loss{};                      // anchor-pillar: SECOND's
   int epochs = 20;
+  // Two-stage models (model.refine.enabled): after the first stage's epochs, the second stage
+  // trains for these on the frozen first stage (docs/method.md section 4).
+  struct RefineTraining {
+    int epochs = 4;
+    ProposalAssignConfig proposals{};
+    AnchorLossConfig box_loss{};     // beta and code weights of the residual loss
+    double regression_weight = 1.0;  // PV-RCNN's RoI head: score and box losses weigh 1 each
+  } refine{};
   int batch_size = 4;  // samples per step, split evenly over the replicas
   int replicas = 2;
   int threads = 2;
@@ -67,6 +76,9 @@ struct StepReport {
   double lr = 0.0;
   double samples_per_s = 0.0;  // over the last StepRate::kWindow progress intervals
   double eta_s = 0.0;          // at that rate
+  // 2: a two-stage model's second stage (heatmap: its score loss, regression: its box loss;
+  // step and total_steps go on from the first stage's).
+  int stage = 1;
 };
 
 using StepCallback = std::function<void(const StepReport&)>;
