@@ -4,6 +4,7 @@
 # exporter (tests may link offline code; the runtime library does not).
 mixsup_test(runtime_pipeline_test
   SOURCES anchor_pipeline_test.cpp pipeline_test.cpp translation_invariant_test.cpp
+          two_stage_pipeline_test.cpp
   DEPS mixsup::runtime_pipeline mixsup::train_graph mixsup::model mixsup::test_threads
   LABELS runtime)
 

@@ -12,6 +12,7 @@
 
 #include "mixsup/detectors/architecture.hpp"
 #include "mixsup/detectors/config.hpp"
+#include "mixsup/detectors/refine.hpp"
 #include "mixsup/geometry/point.hpp"
 #include "mixsup/model/config_json.hpp"
 #include "mixsup/train/graph_export.hpp"
@@ -51,6 +52,28 @@ inline detectors::Config tiny_anchor_config() {
   return c;
 }
 
+// centerpoint-pillar with the second stage: 8 proposals, a 3 x 3 grid, 16 points each.
+inline detectors::Config tiny_two_stage_config() {
+  detectors::Config c = tiny_config();
+  c.refine.enabled = true;
+  c.refine.proposals = 8;
+  c.refine.grid = 3;
+  c.refine.max_points = 16;
+  c.refine.point_channels = 8;
+  c.refine.hidden = 16;
+  return c;
+}
+
+// The tensors of a two-stage model's file: both trainers', as the training loop writes them.
+inline void write_two_stage(const train::GraphTrainer& first, const train::GraphTrainer& second,
+                            const std::filesystem::path& path, const detectors::Config& config) {
+  std::vector<train::FrozenTensor> tensors = train::frozen_tensors(first);
+  for (train::FrozenTensor& t : train::frozen_tensors(second)) {
+    tensors.push_back(std::move(t));
+  }
+  train::write_frozen(tensors, path, detectors::model_name(config), model::config_to_json(config));
+}
+
 // A weights file of `config` with seeded random weights, as `mixsup export` writes it.
 inline std::filesystem::path write_random_weights(const detectors::Config& config,
                                                   const std::string& stem, std::uint64_t seed) {
@@ -62,6 +85,11 @@ inline std::filesystem::path write_random_weights(const detectors::Config& confi
   tc.threads = 1;
   tc.seed = seed;
   const train::GraphTrainer trainer(detectors::build_graph(config), tc);
+  if (config.refine.enabled) {
+    const train::GraphTrainer second(detectors::build_refine_graph(config), tc);
+    write_two_stage(trainer, second, path, config);
+    return path;
+  }
   train::export_frozen(trainer, path, detectors::architecture_name(config.architecture),
                        model::config_to_json(config));
   return path;

@@ -116,8 +116,10 @@ Result run(bool sabotage, bool paced = false,
   // The node's output step with every part switched on, the cap below post_max (16).
   pc.output = {
       .min_score = 0.5F, .duplicate_distance = 0.5F, .duplicate_iou = 0.3F, .max_objects = 3};
-  if (config.architecture == detectors::Architecture::anchor_pillar) {
-    pc.output.min_score = 0.05F;  // its random class logits start at the 0.01 prior
+  if (config.architecture == detectors::Architecture::anchor_pillar || config.refine.enabled) {
+    // Random anchor logits start at the 0.01 prior; a two-stage score is the geometric mean
+    // of a low first-stage score and a random second-stage one.
+    pc.output.min_score = 0.05F;
   }
   std::unique_ptr<Pipeline> p;
   const StartError e = Pipeline::create(std::move(model), pc, p);
@@ -272,6 +274,28 @@ TEST(PipelineHotPathTest, PacedFramesBlockBetweenFramesWithoutHeapOrMutex) {
 TEST(PipelineHotPathTest, AnchorPillarFramesOnTheWorkerTakeNoHeapAndNoMutex) {
   MIXSUP_REQUIRE_THREADS();
   const Result r = run(false, false, testing::tiny_anchor_config());
+  if (mixsup::testing::counting_available()) {
+    EXPECT_EQ(r.worker_allocations, 0U);
+    EXPECT_EQ(r.worker_frees, 0U);
+    EXPECT_EQ(r.host_allocations, 0U);
+    EXPECT_EQ(r.host_frees, 0U);
+  }
+  if (mixsup::testing::mutex_counting_available()) {
+    EXPECT_EQ(r.worker_locks, 0U);
+    EXPECT_EQ(r.host_locks, 0U);
+  }
+  const PipelineCounts& c = r.counts;
+  EXPECT_GE(c.base.frames_processed, kWarmup + kCounted);
+  EXPECT_EQ(c.frames_network_failed, 0U);
+  EXPECT_GT(c.detections_out, 0U);
+  std::printf("%s", format(c).c_str());
+}
+
+// A two-stage model: decode, then RoI pooling (grid and points), the refine graph and its
+// decoding on the same worker, sized by K and the point cap: the same proof.
+TEST(PipelineHotPathTest, TwoStageFramesOnTheWorkerTakeNoHeapAndNoMutex) {
+  MIXSUP_REQUIRE_THREADS();
+  const Result r = run(false, false, testing::tiny_two_stage_config());
   if (mixsup::testing::counting_available()) {
     EXPECT_EQ(r.worker_allocations, 0U);
     EXPECT_EQ(r.worker_frees, 0U);
