@@ -8,6 +8,7 @@ mixsup_test(train_assign_test
     gt_database_test.cpp
     loss_test.cpp
     object_noise_test.cpp
+    proposal_assign_test.cpp
     sensor_augment_test.cpp
   DEPS mixsup::train_assign mixsup::labels mixsup::geometry mixsup::dataset
   LABELS offline)
