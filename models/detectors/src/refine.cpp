@@ -51,6 +51,15 @@ void sample_bilinear(nn::ConstTensor bev, float fr, float fc, std::span<float> o
   }
 }
 
+// The cell of a continuous cell coordinate, clamped to [0, n - 1] (NaN to 0).
+std::ptrdiff_t edge_clamped(float v, std::ptrdiff_t n) noexcept {
+  if (!(v >= 0.0F)) {
+    return 0;
+  }
+  const float f = std::floor(v);
+  return f >= static_cast<float>(n - 1) ? n - 1 : static_cast<std::ptrdiff_t>(f);
+}
+
 struct CellRange {
   std::ptrdiff_t r0 = 0, r1 = -1, c0 = 0, c1 = -1;  // inclusive
 };
@@ -65,16 +74,15 @@ CellRange cells_of(const Config& config, const geometry::Box& region) noexcept {
     y1 = std::max(y1, p.y);
   }
   const float cell = config.head_cell();
-  const auto clampi = [](float v, std::ptrdiff_t hi) {
-    return std::clamp<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(std::floor(v)), -1, hi);
-  };
-  CellRange r;
+  // Clamped into the map at both ends, as points are (pool_rois): a region or point beyond the
+  // edge lands on the edge cells, so no point inside a region is missed.
   const std::ptrdiff_t w = config.head_width();
   const std::ptrdiff_t h = config.head_height();
-  r.c0 = std::max<std::ptrdiff_t>(0, clampi((x0 - config.grid.x_min) / cell, w));
-  r.c1 = std::min<std::ptrdiff_t>(w - 1, clampi((x1 - config.grid.x_min) / cell, w));
-  r.r0 = std::max<std::ptrdiff_t>(0, clampi((y0 - config.grid.y_min) / cell, h));
-  r.r1 = std::min<std::ptrdiff_t>(h - 1, clampi((y1 - config.grid.y_min) / cell, h));
+  CellRange r;
+  r.c0 = edge_clamped((x0 - config.grid.x_min) / cell, w);
+  r.c1 = edge_clamped((x1 - config.grid.x_min) / cell, w);
+  r.r0 = edge_clamped((y0 - config.grid.y_min) / cell, h);
+  r.r1 = edge_clamped((y1 - config.grid.y_min) / cell, h);
   return r;
 }
 
@@ -224,14 +232,13 @@ RoiPoolResult pool_rois(const Config& config, nn::ConstTensor bev,
   const auto visit = [&](auto&& on_point) {
     for (std::size_t p = 0; p < n_points; ++p) {
       const float* row = points.data() + p * stride;
-      const float fc = std::floor((row[0] - config.grid.x_min) / cell);
-      const float fr = std::floor((row[1] - config.grid.y_min) / cell);
-      if (!(fc >= 0.0F && fr >= 0.0F && fc < static_cast<float>(head_w) &&
-            fr < static_cast<float>(head_h))) {
-        continue;
-      }
       const std::size_t cell_index =
-          (static_cast<std::size_t>(fr) * head_w + static_cast<std::size_t>(fc)) * words;
+          (static_cast<std::size_t>(edge_clamped((row[1] - config.grid.y_min) / cell,
+                                                 static_cast<std::ptrdiff_t>(head_h))) *
+               head_w +
+           static_cast<std::size_t>(edge_clamped((row[0] - config.grid.x_min) / cell,
+                                                 static_cast<std::ptrdiff_t>(head_w)))) *
+          words;
       for (std::size_t wd = 0; wd < words; ++wd) {
         std::uint64_t bits = b.cell_mask[cell_index + wd];
         while (bits != 0) {

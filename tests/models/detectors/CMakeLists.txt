@@ -6,6 +6,7 @@ mixsup_test(detectors_test
     config_test.cpp
     decode_test.cpp
     pillarize_test.cpp
+    refine_test.cpp
   DEPS mixsup::detectors
   LABELS models)
 
