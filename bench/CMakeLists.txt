@@ -14,6 +14,8 @@ mixsup_executable(detector_bench ROOM bench SOURCES detector_bench.cpp
 mixsup_executable(anchor_bench ROOM bench SOURCES anchor_bench.cpp
                   DEPS mixsup::detectors mixsup::sim mixsup::labels mixsup::train_assign
                        mixsup_bench_table)
+mixsup_executable(refine_bench ROOM bench SOURCES refine_bench.cpp
+                  DEPS mixsup::detectors mixsup::sim mixsup_bench_table)
 mixsup_executable(ring_bench ROOM bench SOURCES ring_bench.cpp
                   DEPS mixsup::runtime_concurrency mixsup_bench_table)
 mixsup_executable(handoff_bench ROOM bench SOURCES handoff_bench.cpp
