@@ -350,6 +350,47 @@ TEST(TrainLoop, AnchorPillarOverfitsAFewFramesToAHighAp) {
               car.ap_r40, r.last_loss);
 }
 
+// The two-stage model: the first stage as above, then the second on its proposals. The refined
+// detections must still fit the frames, and the second stage's loss must fall.
+TEST(TrainLoop, TwoStageOverfitsAFewFramesAndItsSecondStageLearns) {
+  const fs::path out = fresh_dir("overfit_two_stage");
+  TrainOptions o = options(out);
+  o.model.refine.enabled = true;
+  o.model.refine.proposals = 32;
+  o.model.refine.hidden = 32;
+  o.model.refine.point_channels = 16;
+  o.epochs = 40;
+  o.refine.epochs = 30;
+  o.augmentation = false;
+  o.max_lr = 1e-2;
+  o.checkpoint_every = 1000;
+  o.log_every = 1;
+  std::vector<double> second;
+  const TrainResult r = train_detector(o, data().training, [&](const StepReport& s) {
+    if (s.stage == 2) {
+      second.push_back(s.loss);
+    }
+  });
+  ASSERT_TRUE(r.finished);
+  ASSERT_GE(second.size(), 10U);
+  const auto mean = [](auto first, auto last) {
+    double sum = 0.0;
+    for (auto it = first; it != last; ++it) {
+      sum += *it;
+    }
+    return sum / static_cast<double>(last - first);
+  };
+  const double early = mean(second.begin(), second.begin() + 5);
+  const double late = mean(second.end() - 5, second.end());
+  EXPECT_LT(late, 0.8 * early) << "the second stage's loss did not fall";
+  const CarAp car = car_ap_on_the_training_frames(o, r);
+  EXPECT_GT(car.ap_r40, 80.0) << "the two-stage detector did not fit " << car.num_gt << " cars";
+  std::printf(
+      "overfit two-stage: %zu cars, BEV AP R40 (IoU 0.5) %.1f, second-stage loss %.4f -> "
+      "%.4f\n",
+      car.num_gt, car.ap_r40, early, late);
+}
+
 TEST(TrainLoop, AnchorPillarRunsHaveTheirOwnFingerprintAndCenterpointsKeepTheirs) {
   TrainOptions o = options(fresh_dir("fingerprint"));
   const std::string centre = options_fingerprint(o);
