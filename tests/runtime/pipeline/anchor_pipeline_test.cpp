@@ -23,23 +23,6 @@
 namespace mixsup::runtime {
 namespace {
 
-void expect_same_detections(std::span<const Detection> got, std::span<const Detection> want,
-                            std::uint64_t frame, float tolerance) {
-  ASSERT_EQ(got.size(), want.size()) << "frame " << frame;
-  for (std::size_t i = 0; i < got.size(); ++i) {
-    const geometry::Box& a = got[i].box;
-    const geometry::Box& b = want[i].box;
-    const float ga[] = {a.x, a.y, a.z, a.l, a.w, a.h, a.yaw};
-    const float gb[] = {b.x, b.y, b.z, b.l, b.w, b.h, b.yaw};
-    for (int k = 0; k < 7; ++k) {
-      EXPECT_NEAR(ga[k], gb[k], tolerance)
-          << "frame " << frame << " detection " << i << " field " << k;
-    }
-    EXPECT_EQ(got[i].cls, want[i].cls) << "frame " << frame << " detection " << i;
-    EXPECT_NEAR(got[i].score, want[i].score, tolerance) << "frame " << frame;
-  }
-}
-
 TEST(AnchorPipeline, TrainerInferenceAndRuntimeGiveTheSameDetections) {
   const detectors::Config config = testing::tiny_anchor_config();
   train::GraphTrainerConfig tc;
@@ -116,7 +99,7 @@ TEST(AnchorPipeline, TrainerInferenceAndRuntimeGiveTheSameDetections) {
         detectors::decode_anchors(config, out[0], out[1], out[2], b.decode, trained);
     ASSERT_EQ(dr.status, nn::Status::ok);
     trained.resize(dr.count);
-    expect_same_detections(trained, offline, f, 1e-5F);
+    testing::expect_same_detections(trained, offline, f, 1e-5F);
 
     // The vehicle: the pipeline on its arena.
     ASSERT_EQ(pipeline->submit_points(points, f), Status::ok);
@@ -125,7 +108,7 @@ TEST(AnchorPipeline, TrainerInferenceAndRuntimeGiveTheSameDetections) {
     ASSERT_EQ(pipeline->take_detections(slot), Status::ok);
     const std::vector<Detection> runtime(slot.items().begin(), slot.items().end());
     EXPECT_EQ(pipeline->release_detections(slot), Status::ok);
-    expect_same_detections(runtime, offline, f, 1e-6F);
+    testing::expect_same_detections(runtime, offline, f, 1e-6F);
   }
   EXPECT_GT(total, 6U) << "the comparison compared something";
 }

@@ -6,12 +6,16 @@
 #include <cstdint>
 #include <filesystem>
 #include <random>
+#include <span>
 #include <string>
 #include <unistd.h>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "mixsup/detectors/architecture.hpp"
 #include "mixsup/detectors/config.hpp"
+#include "mixsup/detectors/decode.hpp"
 #include "mixsup/detectors/refine.hpp"
 #include "mixsup/geometry/point.hpp"
 #include "mixsup/model/config_json.hpp"
@@ -72,6 +76,25 @@ inline void write_two_stage(const train::GraphTrainer& first, const train::Graph
     tensors.push_back(std::move(t));
   }
   train::write_frozen(tensors, path, detectors::model_name(config), model::config_to_json(config));
+}
+
+// Two lists of detections are the same boxes, classes and scores, in the same order.
+inline void expect_same_detections(std::span<const detectors::Detection> got,
+                                   std::span<const detectors::Detection> want, std::uint64_t frame,
+                                   float tolerance) {
+  ASSERT_EQ(got.size(), want.size()) << "frame " << frame;
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    const geometry::Box& a = got[i].box;
+    const geometry::Box& b = want[i].box;
+    const float ga[] = {a.x, a.y, a.z, a.l, a.w, a.h, a.yaw};
+    const float gb[] = {b.x, b.y, b.z, b.l, b.w, b.h, b.yaw};
+    for (int k = 0; k < 7; ++k) {
+      EXPECT_NEAR(ga[k], gb[k], tolerance)
+          << "frame " << frame << " detection " << i << " field " << k;
+    }
+    EXPECT_EQ(got[i].cls, want[i].cls) << "frame " << frame << " detection " << i;
+    EXPECT_NEAR(got[i].score, want[i].score, tolerance) << "frame " << frame;
+  }
 }
 
 // A weights file of `config` with seeded random weights, as `mixsup export` writes it.

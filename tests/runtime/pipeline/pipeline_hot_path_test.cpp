@@ -269,11 +269,8 @@ TEST(PipelineHotPathTest, PacedFramesBlockBetweenFramesWithoutHeapOrMutex) {
               static_cast<unsigned long long>(r.counts.host_wait_sleeps));
 }
 
-// The anchor family's decoder (every anchor a candidate, residual decoding, per-class NMS) on
-// the same worker: the same proof.
-TEST(PipelineHotPathTest, AnchorPillarFramesOnTheWorkerTakeNoHeapAndNoMutex) {
-  MIXSUP_REQUIRE_THREADS();
-  const Result r = run(false, false, testing::tiny_anchor_config());
+// Another model's frames on the worker: no heap call or mutex on either side, frames served.
+void expect_clean_worker(const Result& r) {
   if (mixsup::testing::counting_available()) {
     EXPECT_EQ(r.worker_allocations, 0U);
     EXPECT_EQ(r.worker_frees, 0U);
@@ -291,26 +288,18 @@ TEST(PipelineHotPathTest, AnchorPillarFramesOnTheWorkerTakeNoHeapAndNoMutex) {
   std::printf("%s", format(c).c_str());
 }
 
+// The anchor family's decoder (every anchor a candidate, residual decoding, per-class NMS) on
+// the same worker: the same proof.
+TEST(PipelineHotPathTest, AnchorPillarFramesOnTheWorkerTakeNoHeapAndNoMutex) {
+  MIXSUP_REQUIRE_THREADS();
+  expect_clean_worker(run(false, false, testing::tiny_anchor_config()));
+}
+
 // A two-stage model: decode, then RoI pooling (grid and points), the refine graph and its
 // decoding on the same worker, sized by K and the point cap: the same proof.
 TEST(PipelineHotPathTest, TwoStageFramesOnTheWorkerTakeNoHeapAndNoMutex) {
   MIXSUP_REQUIRE_THREADS();
-  const Result r = run(false, false, testing::tiny_two_stage_config());
-  if (mixsup::testing::counting_available()) {
-    EXPECT_EQ(r.worker_allocations, 0U);
-    EXPECT_EQ(r.worker_frees, 0U);
-    EXPECT_EQ(r.host_allocations, 0U);
-    EXPECT_EQ(r.host_frees, 0U);
-  }
-  if (mixsup::testing::mutex_counting_available()) {
-    EXPECT_EQ(r.worker_locks, 0U);
-    EXPECT_EQ(r.host_locks, 0U);
-  }
-  const PipelineCounts& c = r.counts;
-  EXPECT_GE(c.base.frames_processed, kWarmup + kCounted);
-  EXPECT_EQ(c.frames_network_failed, 0U);
-  EXPECT_GT(c.detections_out, 0U);
-  std::printf("%s", format(c).c_str());
+  expect_clean_worker(run(false, false, testing::tiny_two_stage_config()));
 }
 
 }  // namespace

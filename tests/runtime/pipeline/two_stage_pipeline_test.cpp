@@ -21,22 +21,6 @@
 namespace mixsup::runtime {
 namespace {
 
-void expect_same(std::span<const Detection> got, std::span<const Detection> want,
-                 std::uint64_t frame, float tolerance) {
-  ASSERT_EQ(got.size(), want.size()) << "frame " << frame;
-  for (std::size_t i = 0; i < got.size(); ++i) {
-    const geometry::Box& a = got[i].box;
-    const geometry::Box& b = want[i].box;
-    const float ga[] = {a.x, a.y, a.z, a.l, a.w, a.h, a.yaw};
-    const float gb[] = {b.x, b.y, b.z, b.l, b.w, b.h, b.yaw};
-    for (int k = 0; k < 7; ++k) {
-      EXPECT_NEAR(ga[k], gb[k], tolerance) << "frame " << frame << " det " << i << " field " << k;
-    }
-    EXPECT_EQ(got[i].cls, want[i].cls) << "frame " << frame << " det " << i;
-    EXPECT_NEAR(got[i].score, want[i].score, tolerance) << "frame " << frame;
-  }
-}
-
 TEST(TwoStagePipeline, TrainerInferenceAndRuntimeGiveTheSameDetections) {
   const detectors::Config config = testing::tiny_two_stage_config();
   train::GraphTrainerConfig tc;
@@ -150,7 +134,7 @@ TEST(TwoStagePipeline, TrainerInferenceAndRuntimeGiveTheSameDetections) {
       trained.resize(
           detectors::refine_detections(proposals, rout[0].span(), rout[1].span(), trained));
     }
-    expect_same(trained, offline, f, 1e-5F);
+    testing::expect_same_detections(trained, offline, f, 1e-5F);
 
     ASSERT_EQ(pipeline->submit_points(points, f), Status::ok);
     ASSERT_EQ(pipeline->process_one(), Status::ok);
@@ -158,7 +142,7 @@ TEST(TwoStagePipeline, TrainerInferenceAndRuntimeGiveTheSameDetections) {
     ASSERT_EQ(pipeline->take_detections(slot), Status::ok);
     const std::vector<Detection> runtime(slot.items().begin(), slot.items().end());
     EXPECT_EQ(pipeline->release_detections(slot), Status::ok);
-    expect_same(runtime, offline, f, 1e-6F);
+    testing::expect_same_detections(runtime, offline, f, 1e-6F);
   }
   EXPECT_GT(total, 6U) << "the comparison compared something";
 }
