@@ -126,6 +126,11 @@ std::string_view validate(const Config& config) noexcept {
     return "refine: need 1 <= proposals <= decode.post_max, grid in [1, 16], max_points in "
            "[1, 1024], widths in [1, 1024] (hidden 4096) and region_scale in [1, 3]";
   }
+  // The second stage finds each proposal's points by their x and y in the pillar rows.
+  if (r.enabled && !config.point_features.absolute_xy) {
+    return "refine: the second stage needs point_features.absolute_xy (it reads the points' x "
+           "and y from the pillar rows)";
+  }
   return {};
 }
 

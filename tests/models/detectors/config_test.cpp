@@ -36,6 +36,13 @@ TEST(Config, RefusesEachBadField) {
   refuses([](Config& c) { c.decode.score_threshold = 1.0F; }, "score_threshold");
   refuses([](Config& c) { c.decode.post_max = c.decode.pre_max + 1; }, "post_max");
   refuses([](Config& c) { c.decode.circle_radius[2] = -1.0F; }, "radii");
+  refuses(
+      [](Config& c) {
+        c.refine.enabled = true;
+        c.refine.proposals = c.decode.post_max;
+        c.point_features.absolute_xy = false;
+      },
+      "needs point_features.absolute_xy");
 }
 
 }  // namespace
