@@ -1,5 +1,6 @@
 add_subdirectory(sim)
 add_subdirectory(labels)
+add_subdirectory(autolabel)
 add_subdirectory(render)
 add_subdirectory(eval)
 add_subdirectory(cli)

@@ -19,7 +19,9 @@ mixsup_executable(mixsup ROOM offline
     src/cmd_export.cpp
     src/cmd_compare.cpp
     src/cmd_pseudo.cpp
-  DEPS mixsup::kitti mixsup::labels mixsup::render mixsup::sim mixsup::train_loop
+    src/cmd_autolabel.cpp
+    src/cmd_pq.cpp
+  DEPS mixsup::kitti mixsup::labels mixsup::autolabel mixsup::render mixsup::sim mixsup::train_loop
        mixsup::train_world mixsup::train_graph mixsup::model mixsup::detectors mixsup::eval nlohmann_json::nlohmann_json CLI11::CLI11)
 
 # replay / listen: the DDS side of the tool, where Cyclone DDS is there.

@@ -16,6 +16,7 @@ mixsup_library(mixsup_eval ROOM offline
     src/evaluate.cpp
     src/heading.cpp
     src/operating_points.cpp
+    src/panoptic.cpp
     src/protocol_file.cpp
     src/report.cpp
     src/result_files.cpp

@@ -18,6 +18,8 @@ void add_operating_points(CLI::App& app);
 void add_export(CLI::App& app);
 void add_compare(CLI::App& app);
 void add_pseudo(CLI::App& app);
+void add_autolabel(CLI::App& app);
+void add_pq(CLI::App& app);
 #ifdef MIXSUP_WITH_DDS
 void add_replay(CLI::App& app);
 void add_listen(CLI::App& app);

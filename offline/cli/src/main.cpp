@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
   mixsup::cli::add_export(app);
   mixsup::cli::add_compare(app);
   mixsup::cli::add_pseudo(app);
+  mixsup::cli::add_autolabel(app);
+  mixsup::cli::add_pq(app);
 #ifdef MIXSUP_WITH_DDS
   mixsup::cli::add_replay(app);
   mixsup::cli::add_listen(app);

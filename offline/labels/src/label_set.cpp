@@ -184,17 +184,19 @@ LabelSet make_label_set(std::span<const io::Frame> frames, const LabelConfig& co
   return set;
 }
 
-double annotation_cost(std::size_t num_boxes, std::size_t num_clusters, std::size_t num_objects) {
+double annotation_cost(std::size_t num_boxes, std::size_t num_clusters, std::size_t num_objects,
+                       double cluster_cost) {
   if (num_objects == 0) {
     return 0.0;
   }
-  return (static_cast<double>(num_boxes) + kClusterCost * static_cast<double>(num_clusters)) /
+  return (static_cast<double>(num_boxes) + cluster_cost * static_cast<double>(num_clusters)) /
          static_cast<double>(num_objects);
 }
 
 double annotation_cost(const LabelSet& set) {
   const std::size_t pseudo = set.num_pseudo_boxes();
-  return annotation_cost(set.num_boxes() - pseudo, set.num_clusters() + pseudo, set.num_objects());
+  return annotation_cost(set.num_boxes() - pseudo, set.num_clusters() + pseudo, set.num_objects(),
+                         set.cluster_cost);
 }
 
 void check_fits(std::span<const io::Frame> frames, const LabelSet& set) {
@@ -230,7 +232,9 @@ void check_fits(std::span<const io::Frame> frames, const LabelSet& set) {
       check_object(b.object, b.cls);
     }
     for (const auto& c : labels.clusters) {
-      check_object(c.object, c.cls);
+      if (c.object != kNoObject) {
+        check_object(c.object, c.cls);
+      }
       for (const std::uint32_t id : c.point_ids) {
         if (id >= frame.points.size()) {
           throw LabelError(where + ": cluster of object " + std::to_string(c.object) +
@@ -262,6 +266,9 @@ NoiseReport noise_miou(std::span<const io::Frame> frames, const LabelSet& set) {
   for (std::size_t f = 0; f < frames.size(); ++f) {
     const FrameTruth truth(frames[f]);
     for (const auto& c : set.frames[f].clusters) {
+      if (c.object == kNoObject) {
+        continue;
+      }
       std::size_t inter = 0;
       for (const std::uint32_t id : c.point_ids) {
         inter += static_cast<std::size_t>(truth.contains(c.object, id));

@@ -68,7 +68,11 @@ Json frame_json(const FrameLabels& f) {
   Json clusters = Json::array();
   for (const auto& c : f.clusters) {
     Json jc;
-    jc["object"] = c.object;
+    if (c.object == kNoObject) {
+      jc["object"] = nullptr;
+    } else {
+      jc["object"] = c.object;
+    }
     jc["class"] = std::string(io::name(c.cls));
     jc["centre"] = floats({c.centre.x, c.centre.y, c.centre.z});
     jc["radius"] = json_float(c.radius);
@@ -243,7 +247,9 @@ FrameLabels read_frame(const Reader& r, const Json& j, const std::string& p) {
   for (std::size_t i = 0; i < clusters.size(); ++i) {
     const std::string cp = Reader::index(p + ".clusters", i);
     ClusterLabel c;
-    c.object = r.u32(clusters[i], cp, "object");
+    // null: an automatic cluster that names no ground-truth object.
+    c.object = r.at(clusters[i], cp, "object").is_null() ? kNoObject
+                                                          : r.u32(clusters[i], cp, "object");
     c.cls = r.cls(clusters[i], cp);
     const auto centre = r.floats(clusters[i], cp, "centre", 3);
     c.centre = {centre[0], centre[1], centre[2]};
@@ -318,7 +324,12 @@ std::string label_set_to_json(const LabelSet& set) {
   out << "{\n  \"format\": " << Json(std::string(kLabelSetFormat)).dump()
       << ",\n  \"version\": " << kLabelSetVersion
       << ",\n  \"dataset\": " << Json(set.dataset).dump()
-      << ",\n  \"config\": " << config_json(set.config).dump()
+      << ",\n  \"config\": " << config_json(set.config).dump();
+  // Written only for automatic clusters, so human label sets stay as they always were.
+  if (set.cluster_cost != kClusterCost) {
+    out << ",\n  \"cluster_cost\": " << Json(set.cluster_cost).dump();
+  }
+  out
       << ",\n  \"summary\": " << summary.dump() << ",\n  \"frames\": [";
   for (std::size_t f = 0; f < set.frames.size(); ++f) {
     out << (f == 0 ? "\n    " : ",\n    ") << frame_json(set.frames[f]).dump();
@@ -350,6 +361,12 @@ LabelSet label_set_from_json(std::string_view text, std::string_view source) {
   LabelSet set;
   set.dataset = r.string(root, "", "dataset");
   set.config = read_config(r, root);
+  if (root.contains("cluster_cost")) {
+    set.cluster_cost = r.number(root, "", "cluster_cost");
+    if (!(set.cluster_cost >= 0.0 && set.cluster_cost <= 1.0)) {
+      r.fail("cluster_cost", "must be in [0, 1], got " + std::to_string(set.cluster_cost));
+    }
+  }
   try {
     validate(set.config);
   } catch (const LabelError& e) {

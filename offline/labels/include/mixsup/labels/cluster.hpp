@@ -15,6 +15,11 @@ namespace mixsup::labels {
 // Copy-paste keeps pasted objects this far (in BEV) beyond a cluster's outermost point.
 inline constexpr float kClusterRadiusMargin = 0.25F;
 
+// The object of a cluster that names no ground-truth object: an automatic cluster
+// (offline/autolabel) is cut from the points by geometry and image masks, not drawn around a
+// known object, and may be a false positive.
+inline constexpr std::uint32_t kNoObject = 0xFFFFFFFFU;
+
 struct BoxLabel {
   std::uint32_t object = 0;  // index into the frame's io::Frame::objects
   io::ObjectClass cls = io::ObjectClass::car;
@@ -27,7 +32,7 @@ struct BoxLabel {
 };
 
 struct ClusterLabel {
-  std::uint32_t object = 0;  // index into the frame's io::Frame::objects
+  std::uint32_t object = 0;  // index into the frame's io::Frame::objects, or kNoObject
   io::ObjectClass cls = io::ObjectClass::car;
   // Indices into the frame's points, ascending and distinct. 32 bits keep thousands of frames of
   // clusters in memory; a frame holds far fewer than 2^32 points.

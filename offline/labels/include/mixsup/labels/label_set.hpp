@@ -59,6 +59,10 @@ struct LabelSet {
   std::string dataset;  // where the frames came from, as the user named it
   LabelConfig config;
   std::vector<FrameLabels> frames;  // one per input frame, in order
+  // What one cluster label of this set cost, relative to a box: kClusterCost for clusters drawn
+  // by people; less for automatic clusters (offline/autolabel: 0, or half a human cluster after
+  // a human clean-up pass).
+  double cluster_cost = kClusterCost;
 
   [[nodiscard]] std::size_t num_boxes() const noexcept;         // human and pseudo boxes
   [[nodiscard]] std::size_t num_pseudo_boxes() const noexcept;  // of them, self-training's
@@ -70,18 +74,21 @@ struct LabelSet {
 [[nodiscard]] LabelSet make_label_set(std::span<const io::Frame> frames, const LabelConfig& config,
                                       std::string dataset = {});
 
-// (N_box + 0.14 * N_cluster) / N_total; 0 for a set without objects. For a set, a pseudo box
-// costs what its cluster cost: N_box counts human boxes only, N_cluster includes pseudo boxes.
+// (N_box + cluster_cost * N_cluster) / N_total; 0 for a set without objects. For a set, a
+// pseudo box costs what its cluster cost: N_box counts human boxes only, N_cluster includes
+// pseudo boxes, cluster_cost is the set's.
 [[nodiscard]] double annotation_cost(std::size_t num_boxes, std::size_t num_clusters,
-                                     std::size_t num_objects);
+                                     std::size_t num_objects, double cluster_cost = kClusterCost);
 [[nodiscard]] double annotation_cost(const LabelSet& set);
 
 // Throws LabelError unless set labels these frames: same count and ids, object indices in range
-// and of the labelled class, point ids in range.
+// and of the labelled class (but kNoObject of an automatic cluster), point ids in range.
 void check_fits(std::span<const io::Frame> frames, const LabelSet& set);
 
 // Point IoU of the clusters against the true instances (truth.hpp): per cluster
 // |C ∩ I| / |C ∪ I|. Dropped clusters count as IoU 0, so a noise cannot look better by missing.
+// Automatic clusters (kNoObject) name no instance and are not scored here (offline/eval's
+// panoptic quality scores them).
 struct NoiseReport {
   std::size_t clusters = 0;  // clusters scored, dropped ones included
   std::size_t dropped = 0;
