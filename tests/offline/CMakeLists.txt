@@ -12,6 +12,7 @@ target_compile_definitions(sim_test PRIVATE
   MIXSUP_KITTI_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/kitti")
 
 add_subdirectory(labels)
+add_subdirectory(autolabel)
 add_subdirectory(render)
 add_subdirectory(cli)
 add_subdirectory(train)

@@ -102,8 +102,8 @@ labels::LabelSet make_auto_label_set(std::span<const io::Frame> frames,
                              " segmentations for " + std::to_string(frames.size()) + " frames");
   }
   labels::LabelConfig human_config;
-  human_config.mode = config.box_share > 0.0 ? labels::BudgetMode::box_share
-                                             : labels::BudgetMode::all_clusters;
+  human_config.mode =
+      config.box_share > 0.0 ? labels::BudgetMode::box_share : labels::BudgetMode::all_clusters;
   human_config.share = config.box_share;
   human_config.noise = config.noise;
   human_config.seed = config.seed;

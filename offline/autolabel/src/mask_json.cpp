@@ -146,10 +146,14 @@ void write_mask_json(const std::filesystem::path& file, const MaskImage& masks) 
     if (!type) {
       throw MaskError(file.string() + ": mask " + std::to_string(id) + " has no thing class");
     }
-    list.push_back({{"id", id}, {"class", std::string(io::kitti_name(*type))}, {"counts", a.counts}});
+    list.push_back(
+        {{"id", id}, {"class", std::string(io::kitti_name(*type))}, {"counts", a.counts}});
   }
-  const Json root = {{"format", kFormat}, {"version", 1},          {"width", masks.width},
-                     {"height", masks.height}, {"masks", std::move(list)}};
+  const Json root = {{"format", kFormat},
+                     {"version", 1},
+                     {"width", masks.width},
+                     {"height", masks.height},
+                     {"masks", std::move(list)}};
   const std::string text = root.dump() + "\n";
   write_bytes(file, std::vector<std::uint8_t>(text.begin(), text.end()));
 }

@@ -22,7 +22,8 @@ namespace mixsup::autolabel {
 namespace {
 
 constexpr std::array<std::uint8_t, 8> kSignature{0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
-constexpr std::array<std::uint8_t, 12> kIend{0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};
+constexpr std::array<std::uint8_t, 12> kIend{0,   0,   0,    0,    'I',  'E',
+                                             'N', 'D', 0xAE, 0x42, 0x60, 0x82};
 
 std::uint32_t crc32(const std::uint8_t* data, std::size_t n, std::uint32_t crc = 0) {
   static const auto table = [] {
@@ -49,7 +50,8 @@ void put32(std::vector<std::uint8_t>& out, std::uint32_t v) {
   }
 }
 
-void chunk(std::vector<std::uint8_t>& out, const char* type, const std::vector<std::uint8_t>& data) {
+void chunk(std::vector<std::uint8_t>& out, const char* type,
+           const std::vector<std::uint8_t>& data) {
   put32(out, static_cast<std::uint32_t>(data.size()));
   const std::size_t start = out.size();
   out.insert(out.end(), type, type + 4);
@@ -105,7 +107,8 @@ void check_complete(const std::filesystem::path& file, const std::vector<std::ui
       !std::equal(kSignature.begin(), kSignature.end(), bytes.begin())) {
     throw MaskError(file.string() + ": not a PNG file");
   }
-  if (!std::equal(kIend.begin(), kIend.end(), bytes.end() - static_cast<std::ptrdiff_t>(kIend.size()))) {
+  if (!std::equal(kIend.begin(), kIend.end(),
+                  bytes.end() - static_cast<std::ptrdiff_t>(kIend.size()))) {
     throw MaskError(file.string() + ": truncated PNG (no IEND chunk at its end)");
   }
 }
@@ -127,8 +130,8 @@ Decoded decode(const std::filesystem::path& file, bool sixteen) {
   int channels = 0;
   void* p = sixteen ? static_cast<void*>(stbi_load_16_from_memory(bytes.data(), len, &d.width,
                                                                   &d.height, &channels, 1))
-                    : static_cast<void*>(
-                          stbi_load_from_memory(bytes.data(), len, &d.width, &d.height, &channels, 1));
+                    : static_cast<void*>(stbi_load_from_memory(bytes.data(), len, &d.width,
+                                                               &d.height, &channels, 1));
   if (p == nullptr) {
     throw MaskError(file.string() + ": cannot decode PNG (" + stbi_failure_reason() + ")");
   }
@@ -157,7 +160,8 @@ std::vector<std::uint8_t> encode_png16(int width, int height,
   return encode(width, height, 16, raw);
 }
 
-std::vector<std::uint8_t> encode_png8(int width, int height, const std::vector<std::uint8_t>& pixels) {
+std::vector<std::uint8_t> encode_png8(int width, int height,
+                                      const std::vector<std::uint8_t>& pixels) {
   check_size(width, height, pixels.size());
   std::vector<std::uint8_t> raw;
   raw.reserve(pixels.size() + static_cast<std::size_t>(height));
@@ -176,8 +180,8 @@ MaskImage read_mask_pngs(const std::filesystem::path& instance_png,
   const Decoded cls = decode(class_png, false);
   if (inst.width != cls.width || inst.height != cls.height) {
     throw MaskError(class_png.string() + ": " + std::to_string(cls.width) + " x " +
-                    std::to_string(cls.height) + " pixels, but " + instance_png.string() +
-                    " has " + std::to_string(inst.width) + " x " + std::to_string(inst.height));
+                    std::to_string(cls.height) + " pixels, but " + instance_png.string() + " has " +
+                    std::to_string(inst.width) + " x " + std::to_string(inst.height));
   }
   MaskImage m(inst.width, inst.height);
   const auto* ip = static_cast<const std::uint16_t*>(inst.pixels.get());
@@ -186,8 +190,8 @@ MaskImage read_mask_pngs(const std::filesystem::path& instance_png,
   for (std::size_t i = 0; i < m.cls.size(); ++i) {
     if (cp[i] != 0 && !class_of_code(cp[i])) {
       throw MaskError(class_png.string() + ": unknown class code " + std::to_string(cp[i]) +
-                      " at pixel (" + std::to_string(i % static_cast<std::size_t>(m.width)) +
-                      ", " + std::to_string(i / static_cast<std::size_t>(m.width)) +
+                      " at pixel (" + std::to_string(i % static_cast<std::size_t>(m.width)) + ", " +
+                      std::to_string(i / static_cast<std::size_t>(m.width)) +
                       "); codes are 0 (background) and 1-7 (Car, Pedestrian, Cyclist, Van, "
                       "Truck, Person_sitting, Tram)");
     }
@@ -228,7 +232,8 @@ std::vector<std::uint8_t> read_bytes(const std::filesystem::path& file) {
 
 void write_bytes(const std::filesystem::path& file, const std::vector<std::uint8_t>& bytes) {
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
   out.close();
   if (!out) {
     throw MaskError(file.string() + ": cannot write");

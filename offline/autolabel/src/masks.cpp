@@ -8,8 +8,8 @@ namespace mixsup::autolabel {
 namespace {
 
 constexpr std::array<io::ObjectType, 7> kThings{
-    io::ObjectType::car,   io::ObjectType::pedestrian,     io::ObjectType::cyclist,
-    io::ObjectType::van,   io::ObjectType::truck,          io::ObjectType::person_sitting,
+    io::ObjectType::car,  io::ObjectType::pedestrian, io::ObjectType::cyclist,
+    io::ObjectType::van,  io::ObjectType::truck,      io::ObjectType::person_sitting,
     io::ObjectType::tram,
 };
 

@@ -222,8 +222,9 @@ Segments refine(std::span<const geometry::Point> points, const PointMasks& lifte
   out.cls.assign(points.size(), 0);
   // winner is sorted by component id; look each point's component up by binary search.
   for (const std::uint32_t i : scratch.fg) {
-    const auto it = std::lower_bound(winner.begin(), winner.end(), std::make_pair(comp[i], 0),
-                                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    const auto it =
+        std::lower_bound(winner.begin(), winner.end(), std::make_pair(comp[i], 0),
+                         [](const auto& a, const auto& b) { return a.first < b.first; });
     if (it != winner.end() && it->first == comp[i] && it->second != 0) {
       out.instance[i] = it->second;
       out.cls[i] = class_of_mask[static_cast<std::size_t>(it->second)];

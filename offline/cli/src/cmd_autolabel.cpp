@@ -58,8 +58,8 @@ void run_autolabel(const AutolabelArgs& a) {
     int w = a.width;
     int h = a.height;
     if (w == 0) {
-      const auto size = autolabel::png_size(std::filesystem::path(a.data) / "image_2" /
-                                            (frame.id + ".png"));
+      const auto size =
+          autolabel::png_size(std::filesystem::path(a.data) / "image_2" / (frame.id + ".png"));
       w = size ? size->first : 1242;
       h = size ? size->second : 375;
     }

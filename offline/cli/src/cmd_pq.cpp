@@ -61,11 +61,11 @@ void run_pq(const PqArgs& a) {
     progress.update(f + 1);
   }
   progress.finish();
-  std::printf("panoptic quality of %s on %s (%s; match IoU > %.1f, segments under %zu points "
-              "neither FP nor FN)\n",
-              a.labels.c_str(), a.data.c_str(),
-              a.all_points ? "all points" : "points in the camera's view",
-              eval::kPanopticMatchIou, eval::kPanopticMinPoints);
+  std::printf(
+      "panoptic quality of %s on %s (%s; match IoU > %.1f, segments under %zu points "
+      "neither FP nor FN)\n",
+      a.labels.c_str(), a.data.c_str(), a.all_points ? "all points" : "points in the camera's view",
+      eval::kPanopticMatchIou, eval::kPanopticMinPoints);
   std::printf("%-11s %6s %6s %6s %6s %6s %6s\n", "class", "TP", "FP", "FN", "SQ", "RQ", "PQ");
   nlohmann::ordered_json j;
   for (int k = 0; k < io::kNumObjectClasses; ++k) {
@@ -73,7 +73,7 @@ void run_pq(const PqArgs& a) {
     const std::string name(io::name(static_cast<io::ObjectClass>(k)));
     std::printf("%-11s %6zu %6zu %6zu %6.1f %6.1f %6.1f\n", name.c_str(), c.tp, c.fp, c.fn,
                 100.0 * c.sq(), 100.0 * c.rq(), 100.0 * c.pq());
-    j["classes"][name] = {{"tp", c.tp}, {"fp", c.fp}, {"fn", c.fn},
+    j["classes"][name] = {{"tp", c.tp},   {"fp", c.fp},   {"fn", c.fn},
                           {"sq", c.sq()}, {"rq", c.rq()}, {"pq", c.pq()}};
   }
   std::printf("%-11s %6s %6s %6s %6.1f %6.1f %6.1f\n", "mean", "", "", "", 100.0 * report.sq(),

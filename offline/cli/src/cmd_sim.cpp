@@ -49,9 +49,10 @@ autolabel::MaskImage mask_image(const sim::SegmenterMasks& s) {
   autolabel::MaskImage m(s.width, s.height);
   m.mask = s.mask;
   for (std::size_t p = 0; p < s.cls.size(); ++p) {
-    m.cls[p] = s.cls[p] < 0 ? std::uint8_t{0}
-                            : autolabel::mask_class_code(
-                                  io::object_type(static_cast<io::ObjectClass>(s.cls[p])));
+    m.cls[p] =
+        s.cls[p] < 0
+            ? std::uint8_t{0}
+            : autolabel::mask_class_code(io::object_type(static_cast<io::ObjectClass>(s.cls[p])));
   }
   return m;
 }
@@ -142,8 +143,8 @@ void run_sim(const SimArgs& a) {
         "wrote the front camera's masks (%s, mask seed %llu, calibration error %.3g cm / %.3g "
         "deg per axis, faults %s) to %s\n",
         a.mask_format.c_str(), static_cast<unsigned long long>(a.mask_seed),
-        a.calib_error.translation_cm, a.calib_error.rotation_deg,
-        a.no_faults ? "none" : "as given", a.masks.c_str());
+        a.calib_error.translation_cm, a.calib_error.rotation_deg, a.no_faults ? "none" : "as given",
+        a.masks.c_str());
     if (a.masks_only) {
       return;
     }

@@ -248,8 +248,8 @@ FrameLabels read_frame(const Reader& r, const Json& j, const std::string& p) {
     const std::string cp = Reader::index(p + ".clusters", i);
     ClusterLabel c;
     // null: an automatic cluster that names no ground-truth object.
-    c.object = r.at(clusters[i], cp, "object").is_null() ? kNoObject
-                                                          : r.u32(clusters[i], cp, "object");
+    c.object =
+        r.at(clusters[i], cp, "object").is_null() ? kNoObject : r.u32(clusters[i], cp, "object");
     c.cls = r.cls(clusters[i], cp);
     const auto centre = r.floats(clusters[i], cp, "centre", 3);
     c.centre = {centre[0], centre[1], centre[2]};
@@ -329,8 +329,7 @@ std::string label_set_to_json(const LabelSet& set) {
   if (set.cluster_cost != kClusterCost) {
     out << ",\n  \"cluster_cost\": " << Json(set.cluster_cost).dump();
   }
-  out
-      << ",\n  \"summary\": " << summary.dump() << ",\n  \"frames\": [";
+  out << ",\n  \"summary\": " << summary.dump() << ",\n  \"frames\": [";
   for (std::size_t f = 0; f < set.frames.size(); ++f) {
     out << (f == 0 ? "\n    " : ",\n    ") << frame_json(set.frames[f]).dump();
   }

@@ -4,14 +4,15 @@
 
 #include "mixsup/sim/camera.hpp"
 
-#include <Eigen/Geometry>
-#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
 #include <stdexcept>
 #include <string>
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
 
 #include "mixsup/sim/rng.hpp"
 
@@ -132,7 +133,8 @@ CameraMaps render_camera(const Scene& scene, const io::Calib& calib, float velo_
       const GroundHit g = intersect_ground(scene.ground, origin, d, kMaxRange);
       float best = scene.ground.enabled ? g.t : kNoHit;
       std::int32_t prim = -1;
-      for (const std::uint32_t i : tiles[static_cast<std::size_t>((v / kTile) * tiles_x + u / kTile)]) {
+      for (const std::uint32_t i :
+           tiles[static_cast<std::size_t>((v / kTile) * tiles_x + u / kTile)]) {
         const float t = intersect(scene.primitives[i], origin, d, 1e-4F, best);
         if (t < best) {
           best = t;

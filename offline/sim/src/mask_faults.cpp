@@ -40,7 +40,7 @@ MaskFaults no_mask_faults() noexcept {
 
 void validate(const MaskFaults& f) {
   const std::pair<const char*, double> probs[] = {
-      {"over_segment", f.over_segment}, {"bleed", f.bleed},         {"miss_far", f.miss_far},
+      {"over_segment", f.over_segment}, {"bleed", f.bleed},           {"miss_far", f.miss_far},
       {"miss_small", f.miss_small},     {"false_mask", f.false_mask}, {"confusion", f.confusion},
   };
   for (const auto& [name, p] : probs) {
@@ -51,7 +51,8 @@ void validate(const MaskFaults& f) {
   }
   if (f.bleed_pixels < 0 || f.miss_small_pixels < 0 || !(f.bleed_depth >= 0.0) ||
       !(f.miss_far_m >= 0.0)) {
-    throw std::invalid_argument("mask fault sizes (bleed pixels and depth, miss distances) must be >= 0");
+    throw std::invalid_argument(
+        "mask fault sizes (bleed pixels and depth, miss distances) must be >= 0");
   }
 }
 

@@ -29,9 +29,9 @@ struct SarConfig {
 
 // Scratch kept between frames so a long run does not reallocate per frame.
 struct SarScratch {
-  std::vector<std::uint32_t> fg;      // foreground point ids
-  std::vector<std::uint64_t> keys;    // voxel key per foreground point
-  std::vector<std::uint32_t> order;   // foreground slots sorted by key
+  std::vector<std::uint32_t> fg;     // foreground point ids
+  std::vector<std::uint64_t> keys;   // voxel key per foreground point
+  std::vector<std::uint32_t> order;  // foreground slots sorted by key
   std::vector<std::uint64_t> table_key;
   std::vector<std::uint32_t> table_start;
   std::vector<std::uint32_t> table_count;

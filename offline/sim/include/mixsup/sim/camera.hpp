@@ -22,9 +22,9 @@ inline constexpr int kImageHeight = 375;
 struct CameraMaps {
   int width = 0;
   int height = 0;
-  std::vector<std::int32_t> instance;  // label object's instance id, -1 for anything else
-  std::vector<io::PointClass> cls;     // unknown for the sky
-  std::vector<float> range;            // metres along the ray, kNoHit for the sky
+  std::vector<std::int32_t> instance;   // label object's instance id, -1 for anything else
+  std::vector<io::PointClass> cls;      // unknown for the sky
+  std::vector<float> range;             // metres along the ray, kNoHit for the sky
   std::vector<std::int32_t> primitive;  // index into Scene::primitives, -1 ground or sky
 };
 
@@ -48,16 +48,16 @@ struct CalibError {
 
 // A segmenter's mistakes, each with its own parameter; all zero = the true masks.
 struct MaskFaults {
-  double over_segment = 0.3;   // an object's mask splits into two (its parts in two groups)
-  double bleed = 0.3;          // a mask bleeds over farther surfaces next to it
-  int bleed_pixels = 6;        //   by this many pixels (at depth edges: > bleed_depth farther)
-  double bleed_depth = 1.0;    //   metres
-  double miss_far = 0.5;       // an object beyond miss_far_m (BEV, from the sensor) is missed
+  double over_segment = 0.3;  // an object's mask splits into two (its parts in two groups)
+  double bleed = 0.3;         // a mask bleeds over farther surfaces next to it
+  int bleed_pixels = 6;       //   by this many pixels (at depth edges: > bleed_depth farther)
+  double bleed_depth = 1.0;   //   metres
+  double miss_far = 0.5;      // an object beyond miss_far_m (BEV, from the sensor) is missed
   double miss_far_m = 45.0;
-  double miss_small = 0.5;     // an object of fewer than miss_small_pixels pixels is missed
+  double miss_small = 0.5;  // an object of fewer than miss_small_pixels pixels is missed
   int miss_small_pixels = 150;
-  double false_mask = 0.1;     // a clutter part of >= 100 pixels gets a mask of a label class
-  double confusion = 0.03;     // a mask takes another label class
+  double false_mask = 0.1;  // a clutter part of >= 100 pixels gets a mask of a label class
+  double confusion = 0.03;  // a mask takes another label class
 };
 [[nodiscard]] MaskFaults no_mask_faults() noexcept;
 // Throws std::invalid_argument naming a probability outside [0, 1] or a negative size.
