@@ -9,6 +9,8 @@ mixsup_executable(conv_bench ROOM bench SOURCES conv_bench.cpp
                   DEPS mixsup::nn Eigen3::Eigen mixsup_bench_table)
 mixsup_executable(sim_bench ROOM bench SOURCES sim_bench.cpp
                   DEPS mixsup::sim mixsup_bench_table)
+mixsup_executable(autolabel_bench ROOM bench SOURCES autolabel_bench.cpp
+                  DEPS mixsup::autolabel mixsup::sim mixsup_bench_table)
 mixsup_executable(detector_bench ROOM bench SOURCES detector_bench.cpp
                   DEPS mixsup::detectors mixsup::sim mixsup_bench_table)
 mixsup_executable(anchor_bench ROOM bench SOURCES anchor_bench.cpp

@@ -2,6 +2,8 @@
 // boxes and clusters drawn over the points.
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -29,6 +31,7 @@ struct RenderArgs {
   std::string predictions;
   float range = 60.0F;
   bool ahead_only = false;
+  bool instance_colours = false;
   float ppm = 10.0F;
   std::string grid_of;
   bool no_legend = false;
@@ -81,6 +84,15 @@ void run_render(const RenderArgs& a) {
     }
     for (const auto& c : fl->clusters) {
       clusters.push_back({c.cls, c.point_ids});
+      if (a.instance_colours) {
+        // A fixed, well spread hue per cluster index, so neighbouring instances tell apart.
+        const double h = std::fmod(0.618033988749895 * static_cast<double>(clusters.size()), 1.0);
+        const auto channel = [h](double shift) {
+          const double x = std::abs(std::fmod(h * 6.0 + shift, 6.0) - 3.0) - 1.0;
+          return static_cast<std::uint8_t>(80.0 + 175.0 * std::clamp(x, 0.0, 1.0));
+        };
+        clusters.back().colour = render::Rgb{channel(0.0), channel(4.0), channel(2.0)};
+      }
     }
     overlays.ground_truth = boxes;
     overlays.clusters = clusters;
@@ -140,6 +152,8 @@ void add_render(CLI::App& app) {
   cmd->add_option("--range", a->range, "Half width of the view in metres")
       ->capture_default_str()
       ->check(CLI::Range(1.0F, 200.0F));
+  cmd->add_flag("--instance-colours", a->instance_colours,
+                "Draw each cluster of --labels in a colour of its own (to tell instances apart)");
   cmd->add_flag("--ahead", a->ahead_only, "Show only x >= 0 (KITTI's labelled camera view)");
   cmd->add_option("--ppm", a->ppm, "Pixels per metre")
       ->capture_default_str()

@@ -288,7 +288,7 @@ Image render_bev(const io::Frame& frame, const BevView& view, Colouring colourin
   }
 
   for (const ClusterOverlay& cluster : overlays.clusters) {
-    const Rgb bright = cluster_colour(cluster.cls);
+    const Rgb bright = cluster.colour.value_or(cluster_colour(cluster.cls));
     for (const std::uint32_t id : cluster.point_ids) {
       if (id >= frame.points.size()) {
         continue;

@@ -57,6 +57,9 @@ enum class Colouring { by_class, by_intensity, by_height };
 struct ClusterOverlay {
   io::ObjectClass cls;
   std::span<const std::uint32_t> point_ids;
+  // Drawn in this colour instead of the class's (e.g. one colour per instance); the legend
+  // still names the class colour.
+  std::optional<Rgb> colour{};
 };
 
 struct Overlays {
