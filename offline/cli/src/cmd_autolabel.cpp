@@ -51,6 +51,11 @@ void run_autolabel(const AutolabelArgs& a) {
   for (std::size_t i = 0; i < ids.size(); ++i) {
     frames.push_back(kitti::read_frame(a.data, ids[i]));
     const io::Frame& frame = frames.back();
+    if (*clean_up != autolabel::CleanUp::none && !frame.has_point_labels()) {
+      throw std::invalid_argument("--clean-up " + a.clean_up +
+                                  ": the clean-up needs per-point truth, which frame '" + frame.id +
+                                  "' has not (simulated data has)");
+    }
     if (!frame.calib) {
       throw std::invalid_argument("frame '" + frame.id + "' of " + a.data +
                                   " has no calib: masks cannot be lifted without one");

@@ -8,7 +8,7 @@ function(cli_test name regex)
   set_tests_properties(cli.${name} PROPERTIES PASS_REGULAR_EXPRESSION "${regex}" LABELS offline)
 endfunction()
 
-cli_test(help "Subcommands:.*sim.*labels.*stats.*render.*train.*detect.*eval.*export.*compare.*pseudo"
+cli_test(help "Subcommands:.*sim.*labels.*stats.*render.*train.*detect.*eval.*export.*compare.*pseudo.*autolabel.*pq"
          --help)
 cli_test(sim_help "--preset.*default" sim --help)
 cli_test(stats_kitti "frames +6.*\\| Car \\| 5 \\|.*\\| Cyclist \\| 1 \\|.*\\| Pedestrian \\| 2 \\|"
@@ -45,6 +45,24 @@ set_tests_properties(cli.render_kitti PROPERTIES FIXTURES_REQUIRED cli_work)
 set_tests_properties(cli.labels_bad_mode PROPERTIES FIXTURES_REQUIRED cli_work)
 add_test(NAME cli.make_work_dir COMMAND ${CMAKE_COMMAND} -E make_directory ${_work})
 set_tests_properties(cli.make_work_dir PROPERTIES FIXTURES_SETUP cli_work)
+# Automatic labels end to end: the simulated camera's masks, autolabel, pq; and bad masks.
+cli_test(autolabel_help "--masks.*--clean-up.*--no-sar" autolabel --help)
+cli_test(sim_masks "wrote the front camera's masks \\(png, mask seed 3, calibration error 5 cm" sim
+         --out ${_work}/masks-data --frames 1 --seed 3 --masks ${_work}/masks --mask-seed 3
+         --calib-error-cm 5)
+set_tests_properties(cli.sim_masks PROPERTIES FIXTURES_REQUIRED cli_work FIXTURES_SETUP cli_masks)
+cli_test(autolabel_sim "clusters +[1-9][0-9]* \\(automatic [1-9]" autolabel --data
+         ${_work}/masks-data --masks ${_work}/masks --out ${_work}/auto.json)
+set_tests_properties(cli.autolabel_sim PROPERTIES FIXTURES_REQUIRED cli_masks FIXTURES_SETUP cli_auto)
+cli_test(pq_sim "class +TP +FP +FN +SQ +RQ +PQ.*Car.*mean" pq --data ${_work}/masks-data --labels
+         ${_work}/auto.json)
+set_tests_properties(cli.pq_sim PROPERTIES FIXTURES_REQUIRED cli_auto)
+cli_test(autolabel_no_masks "error: no masks for frame .000000." autolabel --data
+         ${_work}/masks-data --masks ${_work}/no-masks --out ${_work}/x.json)
+set_tests_properties(cli.autolabel_no_masks PROPERTIES FIXTURES_REQUIRED cli_masks)
+cli_test(autolabel_clean_up_kitti "clean-up needs per-point truth" autolabel --data ${_kitti}
+         --masks ${_work}/masks --out ${_work}/y.json --clean-up misses --image-width 1242
+         --image-height 375)
 
 # sim -> stats -> labels -> render on a small synthetic set: the whole offline chain.
 add_test(NAME cli.pipeline
