@@ -4,6 +4,7 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -63,6 +64,9 @@ Json frame_json(const FrameLabels& f) {
     if (b.is_pseudo()) {
       jb["pseudo"] = json_float(b.pseudo_score);
     }
+    if (b.seconds) {
+      jb["seconds"] = json_float(*b.seconds);
+    }
     boxes.push_back(std::move(jb));
   }
   Json clusters = Json::array();
@@ -77,6 +81,9 @@ Json frame_json(const FrameLabels& f) {
     jc["centre"] = floats({c.centre.x, c.centre.y, c.centre.z});
     jc["radius"] = json_float(c.radius);
     jc["points"] = c.point_ids;
+    if (c.seconds) {
+      jc["seconds"] = json_float(*c.seconds);
+    }
     clusters.push_back(std::move(jc));
   }
   Json j;
@@ -185,6 +192,18 @@ class Reader {
   std::string source_;
 };
 
+// The optional seconds a person spent on a label (written by `mixsup annotate` only).
+std::optional<float> read_seconds(const Reader& r, const Json& label, const std::string& path) {
+  if (!label.is_object() || !label.contains("seconds")) {
+    return std::nullopt;
+  }
+  const double s = r.number(label, path, "seconds");
+  if (!(s >= 0.0 && s < 1e7)) {
+    r.fail(path + ".seconds", "must be a duration in [0, 1e7) seconds, got " + std::to_string(s));
+  }
+  return static_cast<float>(s);
+}
+
 LabelConfig read_config(const Reader& r, const Json& root) {
   const std::string p = "config";
   const Json& j = r.object(root, "", "config");
@@ -241,6 +260,7 @@ FrameLabels read_frame(const Reader& r, const Json& j, const std::string& p) {
       }
       b.pseudo_score = static_cast<float>(score);
     }
+    b.seconds = read_seconds(r, boxes[i], bp);
     f.boxes.push_back(b);
   }
   const Json& clusters = r.array(j, p, "clusters");
@@ -267,6 +287,7 @@ FrameLabels read_frame(const Reader& r, const Json& j, const std::string& p) {
       }
       c.point_ids.push_back(id);
     }
+    c.seconds = read_seconds(r, clusters[i], cp);
     f.clusters.push_back(std::move(c));
   }
   return f;

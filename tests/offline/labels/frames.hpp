@@ -115,6 +115,7 @@ inline void expect_same(const LabelSet& a, const LabelSet& b) {
       EXPECT_EQ(x.boxes[i].object, y.boxes[i].object);
       EXPECT_EQ(x.boxes[i].cls, y.boxes[i].cls);
       EXPECT_EQ(x.boxes[i].pseudo_score, y.boxes[i].pseudo_score);
+      EXPECT_EQ(x.boxes[i].seconds, y.boxes[i].seconds);
       const auto& p = x.boxes[i].box;
       const auto& q = y.boxes[i].box;
       EXPECT_TRUE(p.x == q.x && p.y == q.y && p.z == q.z && p.l == q.l && p.w == q.w &&
@@ -125,6 +126,7 @@ inline void expect_same(const LabelSet& a, const LabelSet& b) {
     for (std::size_t i = 0; i < x.clusters.size(); ++i) {
       const auto& p = x.clusters[i];
       const auto& q = y.clusters[i];
+      EXPECT_EQ(p.seconds, q.seconds);
       EXPECT_EQ(p.object, q.object);
       EXPECT_EQ(p.cls, q.cls);
       EXPECT_EQ(p.point_ids, q.point_ids);

@@ -2,6 +2,7 @@
 // Box and cluster labels (docs/method.md section 2).
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -27,6 +28,9 @@ struct BoxLabel {
   // 0 for a human label. > 0: a pseudo box of self-training (pseudo_boxes.hpp), the score of
   // the prediction that replaced the object's cluster; the object was paid for as a cluster.
   float pseudo_score = 0.0F;
+  // Seconds a person spent drawing it (`mixsup annotate`); absent for simulated labels, so
+  // their files stay as they were.
+  std::optional<float> seconds{};
 
   [[nodiscard]] bool is_pseudo() const noexcept { return pseudo_score > 0.0F; }
 };
@@ -39,6 +43,7 @@ struct ClusterLabel {
   std::vector<std::uint32_t> point_ids;
   geometry::Vec3 centre{};  // per axis, the midpoint of the min and max over the points
   float radius = 0.0F;      // max BEV distance of a point from the centre + kClusterRadiusMargin
+  std::optional<float> seconds{};  // as BoxLabel::seconds
 
   [[nodiscard]] std::size_t size() const noexcept { return point_ids.size(); }
 };
