@@ -24,6 +24,13 @@ mixsup_executable(mixsup ROOM offline
   DEPS mixsup::kitti mixsup::labels mixsup::autolabel mixsup::render mixsup::sim mixsup::train_loop
        mixsup::train_world mixsup::train_graph mixsup::model mixsup::detectors mixsup::eval nlohmann_json::nlohmann_json CLI11::CLI11)
 
+# annotate: the browser annotator, where cpp-httplib is there (not in the vehicle's build).
+if(TARGET mixsup::annotate)
+  target_sources(mixsup PRIVATE src/cmd_annotate.cpp)
+  target_link_libraries(mixsup PRIVATE mixsup::annotate)
+  target_compile_definitions(mixsup PRIVATE MIXSUP_WITH_ANNOTATE)
+endif()
+
 # replay / listen: the DDS side of the tool, where Cyclone DDS is there.
 if(TARGET mixsup::dds)
   target_sources(mixsup PRIVATE src/cmd_replay.cpp src/cmd_listen.cpp src/dds_common.cpp)

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "mixsup/kitti/dataset.hpp"
+#include "mixsup/labels/label_set_file.hpp"
 #include "mixsup/sim/intensity_census.hpp"
 
 #include "commands.hpp"
@@ -114,6 +115,69 @@ void run_stats(const std::filesystem::path& dir, std::size_t limit, bool intensi
   }
 }
 
+// The measured cost of a label set drawn by hand (`mixsup annotate` records each label's
+// seconds): seconds per cluster and per box, their ratio beside the paper's, and the set's cost.
+void run_label_stats(const std::filesystem::path& file) {
+  const labels::LabelSet set = labels::read_label_set(file);
+  Summary box_s;
+  Summary cluster_s;
+  std::size_t boxes = 0;
+  std::size_t clusters = 0;
+  for (const auto& f : set.frames) {
+    for (const auto& b : f.boxes) {
+      if (b.is_pseudo()) {
+        ++clusters;  // paid for as a cluster (labels/README.md, "Pseudo boxes")
+        continue;
+      }
+      ++boxes;
+      if (b.seconds) {
+        box_s.add(*b.seconds);
+      }
+    }
+    for (const auto& c : f.clusters) {
+      ++clusters;
+      if (c.seconds) {
+        cluster_s.add(*c.seconds);
+      }
+    }
+  }
+  std::printf("label set  %s (data set %s)\n", file.c_str(), set.dataset.c_str());
+  std::printf("labels     %zu boxes, %zu clusters, %zu labellable objects\n\n", boxes, clusters,
+              set.num_objects());
+  std::printf(
+      "| label | with seconds | mean s | median s | min s | max s | total s |\n"
+      "|---|---:|---:|---:|---:|---:|---:|\n");
+  const auto row = [](const char* name, Summary& s) {
+    std::printf("| %s | %zu | %.2f | %.2f | %.2f | %.2f | %.1f |\n", name, s.count, s.mean(),
+                s.median(), s.min, s.max, s.sum);
+  };
+  row("box", box_s);
+  row("cluster", cluster_s);
+  const double paper = labels::kClusterCost;
+  if (box_s.count > 0 && cluster_s.count > 0 && box_s.mean() > 0.0) {
+    const double ratio = cluster_s.mean() / box_s.mean();
+    std::printf(
+        "\nseconds per cluster / seconds per box: %.3f measured (means), %.2f in the paper\n",
+        ratio, paper);
+    std::printf(
+        "cost in box units: %.2f measured (boxes + %.3f x clusters), %.2f by the paper's "
+        "%.2f\n",
+        static_cast<double>(boxes) + ratio * static_cast<double>(clusters), ratio,
+        static_cast<double>(boxes) + paper * static_cast<double>(clusters), paper);
+  } else {
+    std::printf(
+        "\nno measured ratio: it needs timed boxes and timed clusters (mixsup annotate "
+        "records them); the paper's is %.2f\n",
+        paper);
+    std::printf("cost in box units: %.2f by the paper's %.2f\n",
+                static_cast<double>(boxes) + paper * static_cast<double>(clusters), paper);
+  }
+  std::printf("cost in seconds: %.1f recorded over %zu of %zu labels\n", box_s.sum + cluster_s.sum,
+              box_s.count + cluster_s.count, boxes + clusters);
+  std::printf("annotation cost (box units per labellable object, labels/README.md): %.3f\n",
+              labels::annotation_cost(set));
+}
+
 }  // namespace
 
 void add_stats(CLI::App& app) {
@@ -123,14 +187,27 @@ void add_stats(CLI::App& app) {
   auto dir = std::make_shared<std::string>();
   auto limit = std::make_shared<std::size_t>(0);
   auto intensity = std::make_shared<bool>(false);
+  auto label_file = std::make_shared<std::string>();
   cmd->add_option("dir", *dir, "Data set folder (KITTI layout: velodyne/, label_2/, calib/)")
-      ->required()
       ->check(CLI::ExistingDirectory);
+  cmd->add_option("--labels", *label_file,
+                  "A label-set file instead: seconds per box and per cluster (as mixsup "
+                  "annotate records them), their ratio beside the paper's 0.14, the set's cost")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--limit", *limit, "Read only the first N frames (0: all)");
   cmd->add_flag("--intensity", *intensity,
                 "Also the intensity's distribution per group (ground near and far, car, "
                 "pedestrian, cyclist, other), measured alike on real and simulated frames");
-  cmd->callback([dir, limit, intensity] { run_stats(*dir, *limit, *intensity); });
+  cmd->callback([cmd, dir, limit, intensity, label_file] {
+    if (!label_file->empty()) {
+      run_label_stats(*label_file);
+    }
+    if (!dir->empty()) {
+      run_stats(*dir, *limit, *intensity);
+    } else if (label_file->empty()) {
+      throw CLI::RequiredError(cmd->get_name() + ": a data set folder or --labels");
+    }
+  });
 }
 
 }  // namespace mixsup::cli

@@ -20,6 +20,9 @@ void add_compare(CLI::App& app);
 void add_pseudo(CLI::App& app);
 void add_autolabel(CLI::App& app);
 void add_pq(CLI::App& app);
+#ifdef MIXSUP_WITH_ANNOTATE
+void add_annotate(CLI::App& app);
+#endif
 #ifdef MIXSUP_WITH_DDS
 void add_replay(CLI::App& app);
 void add_listen(CLI::App& app);

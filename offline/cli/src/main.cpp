@@ -26,6 +26,9 @@ int main(int argc, char** argv) {
   mixsup::cli::add_pseudo(app);
   mixsup::cli::add_autolabel(app);
   mixsup::cli::add_pq(app);
+#ifdef MIXSUP_WITH_ANNOTATE
+  mixsup::cli::add_annotate(app);
+#endif
 #ifdef MIXSUP_WITH_DDS
   mixsup::cli::add_replay(app);
   mixsup::cli::add_listen(app);
