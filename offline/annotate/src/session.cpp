@@ -52,6 +52,7 @@ struct Suggestion {
 struct FrameState {
   std::string id;
   std::vector<io::Object> objects;  // ground truth rows (boxes), empty without label_2
+  std::optional<io::Calib> calib;   // for a detector's result files
   std::vector<labels::ObjectRef> labellable;
   std::uint32_t skipped_empty = 0;
   std::vector<std::uint32_t> dropped;  // carried from a resumed file
@@ -280,7 +281,7 @@ struct Session::State {
       std::vector<std::optional<io::Calib>> calibs;
       for (const FrameState& f : frames) {
         ids.push_back(f.id);
-        calibs.push_back(kitti::read_frame(options.data, f.id).calib);
+        calibs.push_back(f.calib);
       }
       const eval::ResultFolder results = eval::read_result_folder(path, ids, calibs);
       for (std::size_t i = 0; i < frames.size(); ++i) {
@@ -439,6 +440,7 @@ Session::Session(SessionOptions options) : s_(std::make_unique<State>()) {
     FrameState f;
     f.id = ids[i];
     f.objects = frame.objects;
+    f.calib = frame.calib;
     f.labellable = labels::labellable_objects(frame, static_cast<std::uint32_t>(i));
     for (const io::Object& o : frame.objects) {
       if (io::label_class(o.type)) {

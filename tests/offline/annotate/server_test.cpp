@@ -18,6 +18,7 @@
 #include "mixsup/annotate/error.hpp"
 #include "mixsup/annotate/ground.hpp"
 #include "mixsup/annotate/session.hpp"
+#include "mixsup/eval/result_files.hpp"
 #include "mixsup/kitti/dataset.hpp"
 #include "mixsup/kitti/image.hpp"
 #include "mixsup/labels/budget.hpp"
@@ -252,6 +253,81 @@ TEST(AnnotateServerTest, ClicksAroundAnObjectMakeItsClusterWithoutGround) {
   ASSERT_TRUE(del);
   EXPECT_EQ(del->status, 200);
   EXPECT_EQ(labels::read_label_set(out).num_clusters(), 0U);
+}
+
+TEST(AnnotateSessionTest, DetectorResultFilesBecomeBoxSuggestions) {
+  // The true Cars of frame 0 as a detector's output, scored.
+  const io::Frame f0 = kitti::read_frame(data_dir(), "000000");
+  const io::Frame f1 = kitti::read_frame(data_dir(), "000001");
+  std::vector<io::Object> found;
+  for (io::Object o : f0.objects) {
+    if (o.type == io::ObjectType::car) {
+      o.score = 0.75F;
+      found.push_back(o);
+    }
+  }
+  ASSERT_FALSE(found.empty());
+  const fs::path results = temp("results");
+  const std::vector<std::string> ids{"000000", "000001"};
+  const std::vector<std::optional<io::Calib>> calibs{f0.calib, f1.calib};
+  const std::vector<std::vector<io::Object>> predictions{found, {}};
+  eval::write_result_folder(results, ids, calibs, predictions);
+  SessionOptions o = options(temp("from_results.json"));
+  o.suggest = results;
+  Session s(o);
+  const Json frame = Json::parse(s.frame_json("000000"));
+  ASSERT_EQ(frame["suggestions"].size(), found.size());
+  for (const Json& sg : frame["suggestions"]) {
+    EXPECT_EQ(sg["kind"], "box");
+    EXPECT_EQ(sg["class"], "Car");
+    EXPECT_EQ(sg["state"], "open");
+    EXPECT_FLOAT_EQ(sg["score"].get<float>(), 0.75F);
+  }
+  // Accepting one makes a box label of its true object, and takes it off the open list.
+  const Json after = Json::parse(
+      s.add_label("000000", Json{{"kind", "box"},
+                                 {"class", "Car"},
+                                 {"box", frame["suggestions"][0]["box"]},
+                                 {"suggestion", 0},
+                                 {"seconds", 2.0}}
+                                .dump()));
+  EXPECT_EQ(after["suggestions"][0]["state"], "accepted");
+  EXPECT_TRUE(after["labels"][0]["matched"].get<bool>());
+  // Undo (delete) opens it again.
+  const Json undone =
+      Json::parse(s.delete_label("000000", after["labels"][0]["uid"].get<std::uint64_t>()));
+  EXPECT_EQ(undone["suggestions"][0]["state"], "open");
+}
+
+TEST(AnnotateSessionTest, DataWithoutGroundTruthIsBoxedByFrames) {
+  // Unlabelled frames (no label_2): the budget names frames to box, the labels are the objects.
+  const fs::path dir = temp("unlabelled");
+  for (int i = 0; i < 4; ++i) {
+    io::Frame f = kitti::read_frame(data_dir(), i % 2 == 0 ? "000000" : "000001");
+    f.id = "00000" + std::to_string(i);
+    f.objects.clear();
+    f.instance.clear();
+    f.point_class.clear();
+    kitti::write_frame(dir, f);
+  }
+  SessionOptions o;
+  o.data = dir;
+  o.out = temp("unlabelled.json");
+  o.box_share = 0.5;
+  Session s(o);
+  int box_frames = 0;
+  for (const Json& f : Json::parse(s.overview_json())["frames"]) {
+    box_frames += f["box_frame"].get<bool>() ? 1 : 0;
+  }
+  EXPECT_EQ(box_frames, 2);  // round(0.5 * 4) frames, as mixsup labels --mode frame_share
+  (void)s.add_label("000001", R"({"kind":"box","class":"Pedestrian","box":[8,1,-1,0.8,0.6,1.7,0]})");
+  (void)s.add_label("000001", R"({"kind":"box","class":"Car","box":[15,1,-1,4,1.8,1.5,0]})");
+  const labels::LabelSet set = labels::read_label_set(o.out);
+  ASSERT_EQ(set.frames[1].boxes.size(), 2U);
+  EXPECT_EQ(set.frames[1].boxes[0].object, 0U);
+  EXPECT_EQ(set.frames[1].boxes[1].object, 1U);
+  EXPECT_EQ(set.frames[1].num_objects, 2U);
+  EXPECT_EQ(set.frames[0].num_objects, 0U);
 }
 
 TEST(AtomicFileTest, ReplacesWholeAndLeavesNoTemporary) {

@@ -11,4 +11,7 @@ add_test(NAME annotate.browser
                  WORK=${CMAKE_CURRENT_BINARY_DIR}/work
                  SCREENSHOT=${CMAKE_CURRENT_BINARY_DIR}/annotate.png
                  ${CMAKE_CURRENT_SOURCE_DIR}/run)
-set_tests_properties(annotate.browser PROPERTIES LABELS offline SKIP_RETURN_CODE 77 TIMEOUT 600)
+set_tests_properties(annotate.browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+# Under a sanitizer this would add a browser session, the simulator and a training run to the
+# asan run; the asan preset leaves it to `toolchain/test-all --long` (dev runs it always).
+set_tests_properties(annotate.browser PROPERTIES LABELS long)
