@@ -511,5 +511,6 @@ async function main() {
 }
 
 // For the browser tests and for scripting the page from the console.
-window.annot = { st, worldToScreen, screenToWorld, pointsInParallelogram, boxFromClicks, gotoFrame, render, ready: false };
+window.annot = { st, worldToScreen, screenToWorld, pointsInParallelogram, boxFromClicks, gotoFrame, render,
+  side: () => sideMap, ready: false };
 main().catch((e) => { say('error: ' + e.message, true); render(); });

@@ -211,6 +211,30 @@ try {
   }
   await waitLabels(4);
   check(saved().frames[0].boxes.length === 2, 'a stray box is saved at once');
+  // Its top dragged up by 20 pixels in the side view, then reclassed; both undone.
+  const stray = () => saved().frames[0].boxes.find((b) => Math.abs(b.box[0] - carB.box[0] - 4.5) < 0.5);
+  const h0 = stray().box[5];
+  const sv = await page.evaluate(() => {
+    const r = document.getElementById('sideview').getBoundingClientRect();
+    const m = window.annot.side();
+    return { x: r.left + r.width / 2, y: r.top + m.topY, scale: m.scale };
+  });
+  await page.mouse.move(sv.x, sv.y);
+  await page.mouse.down();
+  await page.mouse.move(sv.x, sv.y - 20, { steps: 4 });
+  await page.mouse.up();
+  await page.waitForFunction((h) => window.annot.st.frame.labels.some((l) => l.kind === 'box' && l.box[5] > h + 0.1), {}, h0);
+  const h1 = stray().box[5];
+  check(Math.abs(h1 - h0 - 20 / sv.scale) < 0.05,
+    `the side view sets the height (${h0.toFixed(2)} -> ${h1.toFixed(2)} m, want +${(20 / sv.scale).toFixed(2)})`);
+  await page.keyboard.press('2');
+  await page.waitForFunction(() => window.annot.st.frame.labels.some((l) => l.class === 'Pedestrian'));
+  check(stray().class === 'Pedestrian', 'a key reclasses the selected label');
+  await page.keyboard.press('u');
+  await page.waitForFunction(() => !window.annot.st.frame.labels.some((l) => l.class === 'Pedestrian'));
+  await page.keyboard.press('u');
+  await page.waitForFunction((h) => !window.annot.st.frame.labels.some((l) => l.kind === 'box' && l.box[5] > h + 0.1), {}, h0);
+  check(stray().class === 'Car' && Math.abs(stray().box[5] - h0) < 1e-4, 'U undoes the reclass and the height');
   await page.keyboard.press('u');
   await waitLabels(3);
   check(saved().frames[0].boxes.length === 1, 'U takes the stray box out of the file');
