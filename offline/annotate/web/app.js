@@ -176,6 +176,7 @@ function clusterBox(ids) {
 // ---- side view: the selection seen from its side (along the box's long axis)
 
 let sideMap = null;
+let sideDrag = null;
 function drawSide() {
   const ctx = side.getContext('2d');
   ctx.fillStyle = '#000'; ctx.fillRect(0, 0, side.width, side.height);
@@ -186,8 +187,10 @@ function drawSide() {
   if (!box) return;
   const c = Math.cos(box[6]), s = Math.sin(box[6]);
   const half = Math.max(box[3], box[4]) / 2 + 1.0;
-  const scale = Math.min(side.width / (2 * half), side.height / 4);
-  const z0 = box[2];
+  // While an edge is dragged the view holds still, so the edge follows the pointer.
+  const held = sideDrag && sideDrag.uid === l.uid;
+  const scale = held ? sideDrag.scale : Math.min(side.width / (2 * half), side.height / 4);
+  const z0 = held ? sideDrag.z0 : box[2];
   const toS = (u, z) => [side.width / 2 + u * scale, side.height / 2 - (z - z0) * scale];
   const members = l.kind === 'cluster' ? new Set(l.points) : null;
   for (let i = 0; i < st.nPts; ++i) {
@@ -206,17 +209,16 @@ function drawSide() {
   }
 }
 
-let sideDrag = null;
 side.addEventListener('mousedown', (e) => {
   activity();
   if (!sideMap) return;
   const y = e.offsetY;
   const edge = Math.abs(y - sideMap.topY) < Math.abs(y - sideMap.botY) ? 'top' : 'bottom';
-  sideDrag = { edge, box: sideMap.l.box.slice(), uid: sideMap.l.uid };
+  sideDrag = { edge, box: sideMap.l.box.slice(), uid: sideMap.l.uid, z0: sideMap.z0, scale: sideMap.scale };
 });
 side.addEventListener('mousemove', (e) => {
   if (!sideDrag || !sideMap) return;
-  const z = sideMap.z0 - (e.offsetY - side.height / 2) / sideMap.scale;
+  const z = sideDrag.z0 - (e.offsetY - side.height / 2) / sideDrag.scale;
   const b = sideDrag.box;
   let top = b[2] + b[5] / 2, bot = b[2] - b[5] / 2;
   if (sideDrag.edge === 'top') top = Math.max(z, bot + 0.1); else bot = Math.min(z, top - 0.1);
