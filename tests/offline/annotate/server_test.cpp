@@ -260,10 +260,10 @@ TEST(AnnotateSessionTest, DetectorResultFilesBecomeBoxSuggestions) {
   const io::Frame f0 = kitti::read_frame(data_dir(), "000000");
   const io::Frame f1 = kitti::read_frame(data_dir(), "000001");
   std::vector<io::Object> found;
-  for (io::Object o : f0.objects) {
-    if (o.type == io::ObjectType::car) {
-      o.score = 0.75F;
-      found.push_back(o);
+  for (const labels::ObjectRef& ref : labels::labellable_objects(f0, 0)) {
+    if (ref.cls == io::ObjectClass::car) {
+      found.push_back(f0.objects[ref.object]);
+      found.back().score = 0.75F;
     }
   }
   ASSERT_FALSE(found.empty());
@@ -284,13 +284,12 @@ TEST(AnnotateSessionTest, DetectorResultFilesBecomeBoxSuggestions) {
     EXPECT_FLOAT_EQ(sg["score"].get<float>(), 0.75F);
   }
   // Accepting one makes a box label of its true object, and takes it off the open list.
-  const Json after = Json::parse(
-      s.add_label("000000", Json{{"kind", "box"},
-                                 {"class", "Car"},
-                                 {"box", frame["suggestions"][0]["box"]},
-                                 {"suggestion", 0},
-                                 {"seconds", 2.0}}
-                                .dump()));
+  const Json after = Json::parse(s.add_label("000000", Json{{"kind", "box"},
+                                                            {"class", "Car"},
+                                                            {"box", frame["suggestions"][0]["box"]},
+                                                            {"suggestion", 0},
+                                                            {"seconds", 2.0}}
+                                                           .dump()));
   EXPECT_EQ(after["suggestions"][0]["state"], "accepted");
   EXPECT_TRUE(after["labels"][0]["matched"].get<bool>());
   // Undo (delete) opens it again.
@@ -316,11 +315,13 @@ TEST(AnnotateSessionTest, DataWithoutGroundTruthIsBoxedByFrames) {
   o.box_share = 0.5;
   Session s(o);
   int box_frames = 0;
-  for (const Json& f : Json::parse(s.overview_json())["frames"]) {
+  const Json overview = Json::parse(s.overview_json());
+  for (const Json& f : overview["frames"]) {
     box_frames += f["box_frame"].get<bool>() ? 1 : 0;
   }
   EXPECT_EQ(box_frames, 2);  // round(0.5 * 4) frames, as mixsup labels --mode frame_share
-  (void)s.add_label("000001", R"({"kind":"box","class":"Pedestrian","box":[8,1,-1,0.8,0.6,1.7,0]})");
+  (void)s.add_label("000001",
+                    R"({"kind":"box","class":"Pedestrian","box":[8,1,-1,0.8,0.6,1.7,0]})");
   (void)s.add_label("000001", R"({"kind":"box","class":"Car","box":[15,1,-1,4,1.8,1.5,0]})");
   const labels::LabelSet set = labels::read_label_set(o.out);
   ASSERT_EQ(set.frames[1].boxes.size(), 2U);
