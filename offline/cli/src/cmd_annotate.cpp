@@ -51,8 +51,8 @@ void run_annotate(const AnnotateArgs& a) {
   so.bind = a.bind.empty() ? "127.0.0.1" : a.bind;
   // Other hosts are let in only when the address serves other machines: --bind 127.0.0.1 keeps
   // the Host check that stops DNS rebinding.
-  so.allow_remote = !a.bind.empty() && a.bind != "127.0.0.1" && a.bind != "::1" &&
-                    a.bind != "localhost";
+  so.allow_remote =
+      !a.bind.empty() && a.bind != "127.0.0.1" && a.bind != "::1" && a.bind != "localhost";
   so.port = a.port;
   annotate::Server server(session, so);
   const int port = server.start();
