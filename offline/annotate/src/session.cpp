@@ -198,11 +198,13 @@ struct Session::State {
       out.frame_id = f.id;
       out.skipped_empty = f.skipped_empty;
       out.dropped_clusters = f.dropped;
-      // Without truth the labels are the objects; unmatched labels of a frame with truth get
-      // indices past its objects, so check_fits names them instead of training on them.
-      std::uint32_t next = f.labellable.empty() ? 0U : static_cast<std::uint32_t>(f.objects.size());
+      // Without truth a label names no object (null in the file), which check_fits and the
+      // trainer accept; unmatched labels of a frame with truth get indices past its objects, so
+      // check_fits names them instead of training on them.
+      const bool no_truth = f.labellable.empty();
+      auto next = static_cast<std::uint32_t>(f.objects.size());
       for (const Annotation& a : f.labels) {
-        const std::uint32_t object = a.object ? *a.object : next++;
+        const std::uint32_t object = a.object ? *a.object : no_truth ? labels::kNoObject : next++;
         if (a.is_box) {
           labels::BoxLabel b;
           b.object = object;

@@ -229,7 +229,9 @@ void check_fits(std::span<const io::Frame> frames, const LabelSet& set) {
       }
     };
     for (const auto& b : labels.boxes) {
-      check_object(b.object, b.cls);
+      if (b.object != kNoObject) {
+        check_object(b.object, b.cls);
+      }
     }
     for (const auto& c : labels.clusters) {
       if (c.object != kNoObject) {

@@ -58,7 +58,11 @@ Json frame_json(const FrameLabels& f) {
   Json boxes = Json::array();
   for (const auto& b : f.boxes) {
     Json jb;
-    jb["object"] = b.object;
+    if (b.object == kNoObject) {
+      jb["object"] = nullptr;
+    } else {
+      jb["object"] = b.object;
+    }
     jb["class"] = std::string(io::name(b.cls));
     jb["box"] = floats({b.box.x, b.box.y, b.box.z, b.box.l, b.box.w, b.box.h, b.box.yaw});
     if (b.is_pseudo()) {
@@ -246,7 +250,8 @@ FrameLabels read_frame(const Reader& r, const Json& j, const std::string& p) {
   for (std::size_t i = 0; i < boxes.size(); ++i) {
     const std::string bp = Reader::index(p + ".boxes", i);
     BoxLabel b;
-    b.object = r.u32(boxes[i], bp, "object");
+    // null: a box drawn where there is no ground truth (mixsup annotate on unlabelled data).
+    b.object = r.at(boxes[i], bp, "object").is_null() ? kNoObject : r.u32(boxes[i], bp, "object");
     b.cls = r.cls(boxes[i], bp);
     const auto v = r.floats(boxes[i], bp, "box", 7);
     b.box = {v[0], v[1], v[2], v[3], v[4], v[5], v[6]};

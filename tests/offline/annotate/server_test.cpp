@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <unistd.h>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -36,21 +37,34 @@ namespace {
 using Json = nlohmann::json;
 namespace fs = std::filesystem;
 
-// Two simulated frames, written once for the whole suite.
-const fs::path& data_dir() {
-  static const fs::path dir = [] {
-    fs::path d = fs::path(::testing::TempDir()) / "mixsup_annotate_data";
-    fs::remove_all(d);
+// Two simulated frames, written once per process: ctest runs each test in a process of its own,
+// in parallel, so a folder shared between processes would be rewritten under another's feet.
+// Removed when the process ends.
+struct DataDir {
+  DataDir()
+      : path(fs::path(::testing::TempDir()) /
+             ("mixsup_annotate_data_" + std::to_string(static_cast<long>(::getpid())))) {
+    fs::remove_all(path);
     for (int i = 0; i < 2; ++i) {
       io::Frame f =
           sim::simulate_frame(sim::preset("default"), sim::SensorConfig{},
                               static_cast<std::uint64_t>(11 + i), "00000" + std::to_string(i));
       kitti::fill_image_fields(f);
-      kitti::write_frame(d, f);
+      kitti::write_frame(path, f);
     }
-    return d;
-  }();
-  return dir;
+  }
+  DataDir(const DataDir&) = delete;
+  DataDir& operator=(const DataDir&) = delete;
+  ~DataDir() {
+    std::error_code ignored;
+    fs::remove_all(path, ignored);
+  }
+  fs::path path;
+};
+
+const fs::path& data_dir() {
+  static const DataDir dir;
+  return dir.path;
 }
 
 fs::path temp(const std::string& name) {
@@ -299,7 +313,7 @@ TEST(AnnotateSessionTest, DetectorResultFilesBecomeBoxSuggestions) {
 }
 
 TEST(AnnotateSessionTest, DataWithoutGroundTruthIsBoxedByFrames) {
-  // Unlabelled frames (no label_2): the budget names frames to box, the labels are the objects.
+  // Unlabelled frames (no label_2): the budget names frames to box; labels name no object.
   const fs::path dir = temp("unlabelled");
   for (int i = 0; i < 4; ++i) {
     io::Frame f = kitti::read_frame(data_dir(), i % 2 == 0 ? "000000" : "000001");
@@ -325,10 +339,16 @@ TEST(AnnotateSessionTest, DataWithoutGroundTruthIsBoxedByFrames) {
   (void)s.add_label("000001", R"({"kind":"box","class":"Car","box":[15,1,-1,4,1.8,1.5,0]})");
   const labels::LabelSet set = labels::read_label_set(o.out);
   ASSERT_EQ(set.frames[1].boxes.size(), 2U);
-  EXPECT_EQ(set.frames[1].boxes[0].object, 0U);
-  EXPECT_EQ(set.frames[1].boxes[1].object, 1U);
+  // No true object to name: null in the file, and the set fits its frames, as training needs.
+  EXPECT_EQ(set.frames[1].boxes[0].object, labels::kNoObject);
+  EXPECT_EQ(set.frames[1].boxes[1].object, labels::kNoObject);
   EXPECT_EQ(set.frames[1].num_objects, 2U);
   EXPECT_EQ(set.frames[0].num_objects, 0U);
+  std::vector<io::Frame> frames;
+  for (const labels::FrameLabels& f : set.frames) {
+    frames.push_back(kitti::read_frame(dir, f.frame_id));
+  }
+  EXPECT_NO_THROW(labels::check_fits(frames, set));
 }
 
 TEST(AtomicFileTest, ReplacesWholeAndLeavesNoTemporary) {

@@ -58,6 +58,26 @@ TEST(LabelSetFileTest, TheRecordedConfigReproducesTheSet) {
   testing::expect_same(set, make_label_set(frames, back.config, back.dataset));
 }
 
+TEST(LabelSetFileTest, ABoxThatNamesNoObjectIsNullAndFitsItsFrame) {
+  auto frames = data();
+  LabelSet set = make_label_set(frames, config(), "d");
+  ASSERT_FALSE(set.frames[0].boxes.empty());
+  // A person's box where there is no ground truth (mixsup annotate on unlabelled frames).
+  BoxLabel drawn = set.frames[0].boxes[0];
+  drawn.object = kNoObject;
+  drawn.box.x += 20.0F;
+  set.frames[0].boxes.push_back(drawn);
+  const std::string text = label_set_to_json(set);
+  EXPECT_NE(text.find("\"object\":null"), std::string::npos);
+  const LabelSet back = label_set_from_json(text, "mem");
+  EXPECT_EQ(back.frames[0].boxes.back().object, kNoObject);
+  EXPECT_EQ(label_set_to_json(back), text);
+  EXPECT_NO_THROW(check_fits(frames, back));
+  // Any other index must still name an object of the frame.
+  set.frames[0].boxes.back().object = static_cast<std::uint32_t>(frames[0].objects.size());
+  EXPECT_THROW(check_fits(frames, set), LabelError);
+}
+
 TEST(LabelSetFileTest, FloatsRoundTripForManyValues) {
   LabelSet set;
   set.frames.resize(1);

@@ -22,7 +22,7 @@ inline constexpr float kClusterRadiusMargin = 0.25F;
 inline constexpr std::uint32_t kNoObject = 0xFFFFFFFFU;
 
 struct BoxLabel {
-  std::uint32_t object = 0;  // index into the frame's io::Frame::objects
+  std::uint32_t object = 0;  // index into the frame's io::Frame::objects, or kNoObject
   io::ObjectClass cls = io::ObjectClass::car;
   geometry::Box box{};  // LiDAR frame, 7-DoF
   // 0 for a human label. > 0: a pseudo box of self-training (pseudo_boxes.hpp), the score of

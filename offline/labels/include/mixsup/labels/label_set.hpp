@@ -82,7 +82,8 @@ struct LabelSet {
 [[nodiscard]] double annotation_cost(const LabelSet& set);
 
 // Throws LabelError unless set labels these frames: same count and ids, object indices in range
-// and of the labelled class (but kNoObject of an automatic cluster), point ids in range.
+// and of the labelled class (but kNoObject of an automatic cluster, or of a label drawn where
+// there is no ground truth), point ids in range.
 void check_fits(std::span<const io::Frame> frames, const LabelSet& set);
 
 // Point IoU of the clusters against the true instances (truth.hpp): per cluster
