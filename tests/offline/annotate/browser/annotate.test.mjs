@@ -134,6 +134,17 @@ try {
     }
   };
   const saved = () => JSON.parse(fs.readFileSync(out, 'utf8'));
+  // The page shows a change before its save has reached the file (on a loaded host, by a
+  // measurable time): checks of the file wait until it holds what they look for (10 s at most),
+  // then look at what is there.
+  const savedWhen = async (want) => {
+    const t0 = Date.now();
+    for (;;) {
+      const s = saved();
+      if (want(s) || Date.now() - t0 > 10000) return s;
+      await new Promise((r) => setTimeout(r, 50));
+    }
+  };
 
   // Cluster: three clicks just outside three corners of car A.
   await look(carA.box, 40);
@@ -179,7 +190,7 @@ try {
   const biou = iouBev(box.box, carB.box);
   check(biou >= 0.7, `box drawn in BEV: IoU with the true box ${biou.toFixed(3)} >= 0.7`);
   check(box.matched && box.object === carB.object, `the box labels object ${carB.object}`);
-  const file1 = saved();
+  const file1 = await savedWhen((s) => s.frames[0].boxes.length + s.frames[0].clusters.length === 2);
   const secs = [...file1.frames[0].boxes, ...file1.frames[0].clusters].map((l) => l.seconds);
   check(secs.length === 2 && secs.every((s) => typeof s === 'number' && s > 0),
     `seconds recorded per label in the file (${secs.join(', ')})`);
@@ -198,7 +209,8 @@ try {
   await page.evaluate((k) => { window.annot.st.current = k; }, free[1].index);
   await page.keyboard.press('r');
   await page.waitForFunction((k) => window.annot.st.frame.suggestions[k].state === 'rejected', {}, free[1].index);
-  check(saved().frames[0].clusters.length === 2, 'R rejects without adding a label');
+  check((await savedWhen((s) => s.frames[0].clusters.length === 2)).frames[0].clusters.length === 2,
+    'R rejects without adding a label');
   // Undo: the rejection is taken back, then a stray box is drawn and undone.
   await page.keyboard.press('u');
   await page.waitForFunction((k) => window.annot.st.frame.suggestions[k].state === 'open', {}, free[1].index);
@@ -210,9 +222,11 @@ try {
     await clickWorld(p);
   }
   await waitLabels(4);
-  check(saved().frames[0].boxes.length === 2, 'a stray box is saved at once');
+  check((await savedWhen((s) => s.frames[0].boxes.length === 2)).frames[0].boxes.length === 2,
+    'a stray box is saved at once');
   // Its top dragged up by 20 pixels in the side view, then reclassed; both undone.
-  const stray = () => saved().frames[0].boxes.find((b) => Math.abs(b.box[0] - carB.box[0] - 4.5) < 0.5);
+  const strayIn = (s) => s.frames[0].boxes.find((b) => Math.abs(b.box[0] - carB.box[0] - 4.5) < 0.5);
+  const stray = () => strayIn(saved());
   const h0 = stray().box[5];
   const sv = await page.evaluate(() => {
     const r = document.getElementById('sideview').getBoundingClientRect();
@@ -224,20 +238,23 @@ try {
   await page.mouse.move(sv.x, sv.y - 20, { steps: 4 });
   await page.mouse.up();
   await page.waitForFunction((h) => window.annot.st.frame.labels.some((l) => l.kind === 'box' && l.box[5] > h + 0.1), {}, h0);
-  const h1 = stray().box[5];
+  const h1 = strayIn(await savedWhen((s) => strayIn(s).box[5] > h0 + 0.1)).box[5];
   check(Math.abs(h1 - h0 - 20 / sv.scale) < 0.05,
     `the side view sets the height (${h0.toFixed(2)} -> ${h1.toFixed(2)} m, want +${(20 / sv.scale).toFixed(2)})`);
   await page.keyboard.press('2');
   await page.waitForFunction(() => window.annot.st.frame.labels.some((l) => l.class === 'Pedestrian'));
-  check(stray().class === 'Pedestrian', 'a key reclasses the selected label');
+  check(strayIn(await savedWhen((s) => strayIn(s).class === 'Pedestrian')).class === 'Pedestrian',
+    'a key reclasses the selected label');
   await page.keyboard.press('u');
   await page.waitForFunction(() => !window.annot.st.frame.labels.some((l) => l.class === 'Pedestrian'));
   await page.keyboard.press('u');
   await page.waitForFunction((h) => !window.annot.st.frame.labels.some((l) => l.kind === 'box' && l.box[5] > h + 0.1), {}, h0);
-  check(stray().class === 'Car' && Math.abs(stray().box[5] - h0) < 1e-4, 'U undoes the reclass and the height');
+  const undone = strayIn(await savedWhen((s) => strayIn(s).class === 'Car' && Math.abs(strayIn(s).box[5] - h0) < 1e-4));
+  check(undone.class === 'Car' && Math.abs(undone.box[5] - h0) < 1e-4, 'U undoes the reclass and the height');
   await page.keyboard.press('u');
   await waitLabels(3);
-  check(saved().frames[0].boxes.length === 1, 'U takes the stray box out of the file');
+  check((await savedWhen((s) => s.frames[0].boxes.length === 1)).frames[0].boxes.length === 1,
+    'U takes the stray box out of the file');
 
   // Reload resumes: the next frame stays current, the labels come back.
   await page.keyboard.press('n');
