@@ -107,8 +107,13 @@ std::vector<LegendEntry> legend_entries(const BevView& view, Colouring colouring
     entries.push_back({kGroundTruth, view.truth_name, true});
   }
   std::array<bool, io::kNumObjectClasses> cluster_of{};
+  bool own_colours = false;
   for (const ClusterOverlay& c : overlays.clusters) {
-    cluster_of[static_cast<std::size_t>(c.cls)] = true;
+    if (c.colour) {
+      own_colours = true;
+    } else {
+      cluster_of[static_cast<std::size_t>(c.cls)] = true;
+    }
   }
   std::array<bool, io::kNumObjectClasses> predicted{};
   for (const io::Object& o : overlays.predictions) {
@@ -121,6 +126,9 @@ std::vector<LegendEntry> legend_entries(const BevView& view, Colouring colouring
     if (cluster_of[k]) {
       entries.push_back({cluster_colour(cls), std::string(kNames[k]) + " cluster", false});
     }
+  }
+  if (own_colours) {
+    entries.push_back({kText, "clusters: a colour each", false});
   }
   for (std::size_t k = 0; k < kNames.size(); ++k) {
     const auto cls = static_cast<io::ObjectClass>(k);

@@ -58,7 +58,7 @@ struct ClusterOverlay {
   io::ObjectClass cls;
   std::span<const std::uint32_t> point_ids;
   // Drawn in this colour instead of the class's (e.g. one colour per instance); the legend
-  // still names the class colour.
+  // then says "clusters: a colour each" instead of naming the class's colour.
   std::optional<Rgb> colour{};
 };
 
