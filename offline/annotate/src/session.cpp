@@ -230,28 +230,32 @@ struct Session::State {
 
   void save() { write_file_atomically(options.out, labels::label_set_to_json(label_set())); }
 
-  Annotation from_label(const FrameState& f, const labels::BoxLabel* b,
-                        const labels::ClusterLabel* c) {
+  // One function per kind, taking references: with one function and a null pointer for the
+  // other kind, GCC 12 at -O3 warns (-Warray-bounds) about the branch a call never takes.
+  Annotation from_box(const FrameState& f, const labels::BoxLabel& b) {
     Annotation a;
     a.uid = next_uid++;
-    if (b != nullptr) {
-      a.is_box = true;
-      a.cls = b->cls;
-      a.box = b->box;
-      a.pseudo_score = b->pseudo_score;
-      a.seconds = b->seconds;
-      if (!f.labellable.empty() && b->object < f.objects.size()) {
-        a.object = b->object;
-      }
-    } else {
-      a.cls = c->cls;
-      a.point_ids = c->point_ids;
-      a.seconds = c->seconds;
-      if (!f.labellable.empty() && c->object < f.objects.size()) {
-        a.object = c->object;
-      }
-      cluster_cache[a.uid] = *c;
+    a.is_box = true;
+    a.cls = b.cls;
+    a.box = b.box;
+    a.pseudo_score = b.pseudo_score;
+    a.seconds = b.seconds;
+    if (!f.labellable.empty() && b.object < f.objects.size()) {
+      a.object = b.object;
     }
+    return a;
+  }
+
+  Annotation from_cluster(const FrameState& f, const labels::ClusterLabel& c) {
+    Annotation a;
+    a.uid = next_uid++;
+    a.cls = c.cls;
+    a.point_ids = c.point_ids;
+    a.seconds = c.seconds;
+    if (!f.labellable.empty() && c.object < f.objects.size()) {
+      a.object = c.object;
+    }
+    cluster_cache[a.uid] = c;
     return a;
   }
 
@@ -269,10 +273,10 @@ struct Session::State {
       }
       f.dropped = in.dropped_clusters;
       for (const auto& b : in.boxes) {
-        f.labels.push_back(from_label(f, &b, nullptr));
+        f.labels.push_back(from_box(f, b));
       }
       for (const auto& c : in.clusters) {
-        f.labels.push_back(from_label(f, nullptr, &c));
+        f.labels.push_back(from_cluster(f, c));
       }
     }
   }
